@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.18)
+project(impasto VERSION 0.1.0 LANGUAGES CXX)
+
+# impasto: painterly 3D animation for Blender.
+#   impasto_core     C++17 library, knows nothing of Blender (core/)
+#   _impasto         pybind11 module for the Python that Blender runs (python_bindings/)
+#   impasto_tests    one GoogleTest executable, run by ctest (tests/core/)
+#   impasto_bench_*  benchmarks (tests/bench/), run by scripts/bench NAME
+#   addon            the add-on folder Blender loads: build/blender_scripts/addons/impasto
+#   addon_zip        build/impasto-<version>.zip for Preferences > Add-ons > Install
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(IMPASTO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(IMPASTO_PYTHON "Build the pybind11 module and the add-on" ON)
+option(IMPASTO_BENCH "Build the benchmarks" ON)
+
+if(IMPASTO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(TBB REQUIRED)
+# Debian's OpenImageIOConfig.cmake names /usr/include/opencv4 (from libopencv-dev, which
+# impasto does not need) as an include directory; use the library directly instead.
+find_path(OIIO_INCLUDE_DIR OpenImageIO/imageio.h REQUIRED)
+find_library(OIIO_LIBRARY OpenImageIO REQUIRED)
+find_library(OIIO_UTIL_LIBRARY OpenImageIO_Util REQUIRED)
+add_library(impasto_oiio INTERFACE)
+target_include_directories(impasto_oiio INTERFACE ${OIIO_INCLUDE_DIR})
+target_link_libraries(impasto_oiio INTERFACE ${OIIO_LIBRARY} ${OIIO_UTIL_LIBRARY})
+find_package(glm REQUIRED)
+
+add_subdirectory(core)
+
+enable_testing()
+find_package(GTest REQUIRED)
+add_subdirectory(tests/core)
+
+if(IMPASTO_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests/bench)
+endif()
+
+if(IMPASTO_PYTHON)
+  # Blender embeds Debian's /usr/bin/python3; build the module for exactly that interpreter.
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python that Blender runs")
+  find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  add_subdirectory(python_bindings)
+  add_subdirectory(blender_addon)
+endif()

@@ -1,0 +1,16 @@
+# The core library: one concept per header/source pair, grouped by module (see shared/DESIGN.md).
+add_library(impasto_core
+  base/camera.cpp
+  base/image.cpp
+  base/tiles.cpp
+  stroke/strokes.cpp
+  stroke/brush.cpp
+  stroke/canvas_texture.cpp
+  stroke/stamping.cpp
+  composite/splat_rasterizer.cpp
+  composite/depth_offset.cpp
+  render/frame_renderer.cpp
+)
+target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(impasto_core PUBLIC glm::glm TBB::tbb PRIVATE impasto_oiio)
+target_compile_options(impasto_core PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -1,0 +1,84 @@
+#include "render/frame_renderer.h"
+
+#include "composite/depth_offset.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+namespace impasto {
+
+CompositeMethod parse_composite_method(const std::string& name) {
+  if (name == "DEPTH_OFFSET") return CompositeMethod::DepthOffset;
+  throw std::invalid_argument("unknown compositing method '" + name + "' (expected DEPTH_OFFSET)");
+}
+
+namespace {
+PixelRect checked_window(const Camera& camera, PixelRect window) {
+  if (window.empty()) return {0, 0, camera.width(), camera.height()};
+  if (window.x0 < 0 || window.y0 < 0 || window.x1() > camera.width() ||
+      window.y1() > camera.height())
+    throw std::invalid_argument("render window lies outside the camera frame");
+  return window;
+}
+}  // namespace
+
+FrameRenderer::FrameRenderer(const Camera& camera, Strokes strokes, std::vector<Brush> brushes,
+                             std::optional<CanvasTexture> canvas_texture,
+                             const RenderSettings& settings, PixelRect window)
+    : camera_(camera),
+      strokes_(std::move(strokes)),
+      brushes_(std::move(brushes)),
+      canvas_texture_(std::move(canvas_texture)),
+      settings_(settings),
+      grid_(checked_window(camera, window), settings.tile_size) {
+  if (brushes_.empty()) throw std::invalid_argument("at least one brush is needed");
+  if (!std::isfinite(settings.depth_offset_per_stroke) || settings.depth_offset_per_stroke < 0.0)
+    throw std::invalid_argument("depth offset per stroke must be a non-negative number");
+  const PixelRect& w = grid_.window();
+  color_ = ImageRGBA(w.width, w.height, settings.background);
+  depth_ = ImageFloat(w.width, w.height, kEmptyDepth);
+}
+
+void FrameRenderer::prepare() {
+  validate_strokes(strokes_, int(brushes_.size()));
+  StampingSettings stamping;
+  stamping.canvas_texture = canvas_texture_.has_value();
+  stamping.canvas_fades = settings_.canvas_fades;
+  stamped_ = stamp_strokes(strokes_, camera_, stamping);
+  const std::vector<uint32_t> order =
+      depth_offset_order(stamped_.splats, settings_.depth_offset_per_stroke);
+  tile_splats_ = bin_splats_to_tiles(stamped_.splats, order, grid_);
+  prepared_ = true;
+}
+
+void FrameRenderer::render_tiles(int first, int count) {
+  if (!prepared_) throw std::logic_error("FrameRenderer::prepare() must run before tiles");
+  if (first < 0 || count < 0 || first + count > tile_count())
+    throw std::out_of_range("tile range outside the frame's tiles");
+  SplatShading shading;
+  shading.brushes = &brushes_;
+  if (canvas_texture_) {
+    shading.canvas = &*canvas_texture_;
+    shading.canvas_mapping = &stamped_.canvas_mapping;
+  }
+  parallel_for_tiles(first, count, [&](int index) {
+    composite_tile_front_to_back(stamped_.splats, tile_splats_[size_t(index)], shading,
+                                 grid_.tile(index), grid_.window(), settings_.background, color_,
+                                 depth_);
+  });
+}
+
+bool FrameRenderer::render(const std::function<bool(int, int)>& progress) {
+  prepare();
+  const int total = tile_count();
+  // Batches of a few tiles per thread keep progress fine-grained and cancellation prompt.
+  const int batch = std::max(1, 4 * int(std::thread::hardware_concurrency()));
+  for (int first = 0; first < total; first += batch) {
+    render_tiles(first, std::min(batch, total - first));
+    if (progress && !progress(std::min(first + batch, total), total)) return false;
+  }
+  return true;
+}
+
+}  // namespace impasto

@@ -1,0 +1,75 @@
+#pragma once
+// One frame of a painting: stamping, ordering, binning, then tiles composited in parallel.
+// The work is split so that a caller can render tiles in batches and report progress or
+// cancel between them (Blender's update_progress / test_break), on its own thread.
+#include "base/camera.h"
+#include "base/image.h"
+#include "base/tiles.h"
+#include "composite/splat_rasterizer.h"
+#include "stroke/brush.h"
+#include "stroke/canvas_texture.h"
+#include "stroke/stamping.h"
+#include "stroke/strokes.h"
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace impasto {
+
+enum class CompositeMethod { DepthOffset };
+
+// Parses "DEPTH_OFFSET"; throws std::invalid_argument naming the value otherwise.
+CompositeMethod parse_composite_method(const std::string& name);
+
+struct RenderSettings {
+  CompositeMethod method = CompositeMethod::DepthOffset;
+  double depth_offset_per_stroke = 1e-5;  // c of Eq. 2.3, scene units per stroke number
+  int tile_size = 64;                     // pixels
+  Vec4f background{0.0f};                 // premultiplied RGBA under the painting
+  CanvasFadeRanges canvas_fades;
+};
+
+class FrameRenderer {
+ public:
+  // `window` is the part of the full frame to render (a border render); an empty window
+  // renders the whole frame. Throws std::invalid_argument when the window leaves the frame,
+  // there are no brushes, or the settings are out of range.
+  FrameRenderer(const Camera& camera, Strokes strokes, std::vector<Brush> brushes,
+                std::optional<CanvasTexture> canvas_texture, const RenderSettings& settings,
+                PixelRect window = {});
+
+  // Validates the strokes (std::invalid_argument naming the first bad one), stamps them,
+  // orders the splats and bins them into tiles.
+  void prepare();
+
+  int tile_count() const { return grid_.tile_count(); }
+  // Renders tiles [first, first + count) in parallel. Requires prepare().
+  void render_tiles(int first, int count);
+  // prepare() and every tile; `progress(tiles_done, tile_count)` is called on this thread
+  // after each batch and returns false to cancel. Returns false if cancelled.
+  bool render(const std::function<bool(int, int)>& progress = {});
+
+  const ImageRGBA& combined() const { return color_; }  // window-sized, premultiplied
+  const ImageFloat& depth() const { return depth_; }    // window-sized, kEmptyDepth if empty
+  const PixelRect& window() const { return grid_.window(); }
+  size_t splat_count() const { return stamped_.splats.size(); }
+  int stroke_count() const { return strokes_.stroke_count(); }
+  const StampedStrokes& stamped() const { return stamped_; }
+
+ private:
+  Camera camera_;
+  Strokes strokes_;
+  std::vector<Brush> brushes_;
+  std::optional<CanvasTexture> canvas_texture_;
+  RenderSettings settings_;
+  TileGrid grid_;
+  bool prepared_ = false;
+  StampedStrokes stamped_;
+  std::vector<std::vector<uint32_t>> tile_splats_;
+  ImageRGBA color_;
+  ImageFloat depth_;
+};
+
+}  // namespace impasto

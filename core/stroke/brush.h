@@ -1,0 +1,40 @@
+#pragma once
+// Brush stamp textures T (§2.1.1): only their alpha matters, the stroke colour is c. A brush
+// keeps a mip chain so that small splats sample a prefiltered level instead of aliasing.
+#include "base/image.h"
+
+#include <string>
+#include <vector>
+
+namespace impasto {
+
+class Brush {
+ public:
+  // The built-in soft round brush: alpha = (1 - r^2)^2 inside the unit disc, r the distance
+  // from the centre in units of the splat radius. `size` texels square (>= 4).
+  static Brush soft_round(int size = 64);
+
+  // Any image OpenImageIO reads, used as alpha: its alpha channel, or its luminance when it
+  // has none. Throws std::runtime_error naming the path when the file cannot be read.
+  static Brush from_file(const std::string& path);
+
+  // An alpha image in [0, 1]; throws std::invalid_argument if it is empty or not finite.
+  static Brush from_alpha(ImageFloat alpha);
+
+  int width() const { return levels_.front().width(); }
+  int height() const { return levels_.front().height(); }
+  const ImageFloat& level(int index) const { return levels_[index]; }
+  int level_count() const { return int(levels_.size()); }
+
+  // The mip level whose texels are about one screen pixel for a splat `diameter_px` wide.
+  int level_for_diameter(float diameter_px) const;
+
+  // Bilinear alpha at (u, v) in [0, 1]^2 over the splat's square (outside: 0), from `level`.
+  float sample(int level, float u, float v) const;
+
+ private:
+  explicit Brush(ImageFloat alpha);
+  std::vector<ImageFloat> levels_;  // level 0 full size, each next one half as large
+};
+
+}  // namespace impasto

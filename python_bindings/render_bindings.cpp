@@ -1,0 +1,67 @@
+// Bindings of core/render: settings and the frame renderer.
+#include "arrays.h"
+#include "render/frame_renderer.h"
+
+#include <pybind11/stl.h>
+
+#include <cstring>
+
+namespace impasto::bindings {
+
+void bind_render(py::module_& m) {
+  py::class_<RenderSettings>(m, "RenderSettings", "How a frame is composited.")
+      .def(py::init([](const std::string& method, double depth_offset_per_stroke, int tile_size,
+                       std::array<float, 4> background) {
+             RenderSettings s;
+             s.method = parse_composite_method(method);
+             s.depth_offset_per_stroke = depth_offset_per_stroke;
+             s.tile_size = tile_size;
+             s.background = Vec4f(background[0], background[1], background[2], background[3]);
+             return s;
+           }),
+           py::arg("method") = "DEPTH_OFFSET", py::arg("depth_offset_per_stroke") = 1e-5,
+           py::arg("tile_size") = 64, py::arg("background") = std::array<float, 4>{0, 0, 0, 0})
+      .def_readwrite("depth_offset_per_stroke", &RenderSettings::depth_offset_per_stroke)
+      .def_readwrite("tile_size", &RenderSettings::tile_size);
+
+  py::class_<FrameRenderer>(m, "FrameRenderer", "One frame of a painting, rendered in tiles.")
+      .def(py::init([](const Camera& camera, const Strokes& strokes, std::vector<Brush> brushes,
+                       std::optional<CanvasTexture> canvas_texture, const RenderSettings& settings,
+                       std::optional<std::array<int, 4>> window) {
+             PixelRect w;
+             if (window) w = {(*window)[0], (*window)[1], (*window)[2], (*window)[3]};
+             if (window && w.empty()) throw py::value_error("render window is empty");
+             return std::make_unique<FrameRenderer>(camera, strokes, std::move(brushes),
+                                                    std::move(canvas_texture), settings, w);
+           }),
+           py::arg("camera"), py::arg("strokes"), py::arg("brushes"),
+           py::arg("canvas_texture") = py::none(), py::arg("settings") = RenderSettings(),
+           py::arg("window") = py::none())
+      .def("prepare", &FrameRenderer::prepare, py::call_guard<py::gil_scoped_release>(),
+           "Stamping, ordering and binning; ValueError on bad strokes.")
+      .def_property_readonly("tile_count", &FrameRenderer::tile_count)
+      .def("render_tiles", &FrameRenderer::render_tiles, py::arg("first"), py::arg("count"),
+           py::call_guard<py::gil_scoped_release>())
+      .def(
+          "combined",
+          [](const FrameRenderer& r) {
+            const ImageRGBA& img = r.combined();
+            Array<float> out({size_t(img.height()), size_t(img.width()), size_t(4)});
+            std::memcpy(out.mutable_data(), img.data(), img.pixel_count() * sizeof(Vec4f));
+            return out;
+          },
+          "(h,w,4) premultiplied RGBA, row 0 at the bottom.")
+      .def(
+          "depth",
+          [](const FrameRenderer& r) {
+            const ImageFloat& img = r.depth();
+            Array<float> out({size_t(img.height()), size_t(img.width())});
+            std::memcpy(out.mutable_data(), img.data(), img.pixel_count() * sizeof(float));
+            return out;
+          },
+          "(h,w) depth of the nearest visible fragment, 1e10 where nothing was painted.")
+      .def_property_readonly("splat_count", &FrameRenderer::splat_count)
+      .def_property_readonly("stroke_count", &FrameRenderer::stroke_count);
+}
+
+}  // namespace impasto::bindings
