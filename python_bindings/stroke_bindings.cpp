@@ -117,8 +117,8 @@ void bind_stroke(py::module_& m) {
       "stamp",
       [](const Camera& camera, const Strokes& strokes, const std::vector<Brush>& brushes,
          double depth_offset_per_stroke) {
-        std::vector<Splat> splats;
-        std::vector<uint32_t> order;
+        SplatList splats;
+        FrameVector<uint32_t> order;
         {
           py::gil_scoped_release release;
           validate_strokes(strokes, int(brushes.size()));

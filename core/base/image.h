@@ -1,10 +1,10 @@
 #pragma once
 // Float RGBA images and single-channel float images, rows stored bottom-up like Blender's
 // render results (row 0 is the bottom of the frame).
+#include "base/frame_memory.h"
 #include "base/vec.h"
 
 #include <cstddef>
-#include <vector>
 
 namespace impasto {
 
@@ -26,7 +26,7 @@ class Image {
  private:
   int width_ = 0;
   int height_ = 0;
-  std::vector<Pixel> pixels_;
+  FrameVector<Pixel> pixels_;
 };
 
 using ImageRGBA = Image<Vec4f>;   // premultiplied linear RGB and alpha

@@ -7,7 +7,7 @@
 
 namespace impasto {
 
-std::vector<uint32_t> depth_offset_order(const std::vector<Splat>& splats,
+FrameVector<uint32_t> depth_offset_order(const SplatList& splats,
                                          double offset_per_stroke) {
   if (!std::isfinite(offset_per_stroke) || offset_per_stroke < 0.0)
     throw std::invalid_argument("depth offset per stroke must be a non-negative number");
@@ -18,11 +18,11 @@ std::vector<uint32_t> depth_offset_order(const std::vector<Splat>& splats,
       return depth < other.depth || (depth == other.depth && index < other.index);
     }
   };
-  std::vector<Key> keys(splats.size());
+  FrameVector<Key> keys(splats.size());
   for (size_t i = 0; i < splats.size(); ++i)
     keys[i] = {offset_depth(splats[i], offset_per_stroke), uint32_t(i)};
   tbb::parallel_sort(keys.begin(), keys.end());
-  std::vector<uint32_t> order(splats.size());
+  FrameVector<uint32_t> order(splats.size());
   for (size_t i = 0; i < keys.size(); ++i) order[i] = keys[i].index;
   return order;
 }

@@ -18,7 +18,7 @@ inline double offset_depth(const Splat& splat, double offset_per_stroke) {
 // Indices of `splats` sorted by offset depth, nearest first (front to back); equal keys keep
 // their stamping order, so the order is deterministic. Throws std::invalid_argument if
 // offset_per_stroke is negative or not finite.
-std::vector<uint32_t> depth_offset_order(const std::vector<Splat>& splats,
+FrameVector<uint32_t> depth_offset_order(const SplatList& splats,
                                          double offset_per_stroke);
 
 }  // namespace impasto

@@ -1,5 +1,10 @@
 #include "composite/splat_rasterizer.h"
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
 namespace impasto {
 
 SplatBounds splat_bounds(const Splat& splat) {
@@ -7,63 +12,191 @@ SplatBounds splat_bounds(const Splat& splat) {
   const float extent =
       splat.radius * (std::abs(std::cos(splat.rotation)) + std::abs(std::sin(splat.rotation)));
   // Pixel x is covered when its centre x + 0.5 lies within the extent.
-  return {int(std::ceil(splat.center.x - extent - 0.5f)), int(std::ceil(splat.center.y - extent - 0.5f)),
+  return {int(std::ceil(splat.center.x - extent - 0.5f)),
+          int(std::ceil(splat.center.y - extent - 0.5f)),
           int(std::floor(splat.center.x + extent - 0.5f)) + 1,
           int(std::floor(splat.center.y + extent - 0.5f)) + 1};
 }
 
-std::vector<std::vector<uint32_t>> bin_splats_to_tiles(const std::vector<Splat>& splats,
-                                                       const std::vector<uint32_t>& order,
-                                                       const TileGrid& grid) {
-  std::vector<std::vector<uint32_t>> bins(size_t(grid.tile_count()));
+TileBins bin_splats_to_tiles(const SplatList& splats, const FrameVector<uint32_t>& order,
+                             const TileGrid& grid) {
+  // The tile range of every splat (in parallel), then two passes in order: count per tile,
+  // and fill at prefix-summed offsets.
+  struct TileRange {
+    int16_t column_first, column_last, row_first, row_last;
+  };
+  FrameVector<TileRange> ranges(splats.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, splats.size(), 4096),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t i = r.begin(); i != r.end(); ++i) {
+                        const Splat& splat = splats[i];
+                        int c0 = 0, c1 = -1, r0 = 0, r1 = -1;
+                        if (splat.alpha > 0.0f && splat.radius > 0.0f) {
+                          const SplatBounds b = splat_bounds(splat);
+                          grid.tiles_overlapping(b.x0, b.y0, b.x1, b.y1, c0, c1, r0, r1);
+                        }
+                        ranges[i] = {int16_t(c0), int16_t(c1), int16_t(r0), int16_t(r1)};
+                      }
+                    });
+  TileBins bins;
+  bins.first.assign(size_t(grid.tile_count()) + 1, 0);
+  const size_t columns = size_t(grid.columns());
   for (const uint32_t index : order) {
-    const Splat& splat = splats[index];
-    if (!(splat.alpha > 0.0f) || !(splat.radius > 0.0f)) continue;
-    const SplatBounds b = splat_bounds(splat);
-    int c0, c1, r0, r1;
-    grid.tiles_overlapping(b.x0, b.y0, b.x1, b.y1, c0, c1, r0, r1);
-    for (int row = r0; row <= r1; ++row)
-      for (int column = c0; column <= c1; ++column)
-        bins[size_t(row) * grid.columns() + column].push_back(index);
+    const TileRange& t = ranges[index];
+    for (int row = t.row_first; row <= t.row_last; ++row)
+      for (int column = t.column_first; column <= t.column_last; ++column)
+        ++bins.first[size_t(row) * columns + size_t(column) + 1];
+  }
+  for (size_t t = 1; t < bins.first.size(); ++t) bins.first[t] += bins.first[t - 1];
+  bins.splats.resize(bins.first.back());
+  FrameVector<uint32_t> fill(bins.first.begin(), bins.first.end() - 1);
+  for (const uint32_t index : order) {
+    const TileRange& t = ranges[index];
+    for (int row = t.row_first; row <= t.row_last; ++row)
+      for (int column = t.column_first; column <= t.column_last; ++column)
+        bins.splats[fill[size_t(row) * columns + size_t(column)]++] = index;
   }
   return bins;
 }
 
-void composite_tile_front_to_back(const std::vector<Splat>& splats,
-                                  const std::vector<uint32_t>& tile_splats,
+SplatSampler::SplatSampler(const Splat& splat, const SplatShading& shading) {
+  if (!(splat.alpha > 0.0f) || !(splat.radius > 0.0f)) return;
+  visible_ = true;
+  bounds_ = splat_bounds(splat);
+  center_ = splat.center;
+  splat_alpha_ = std::min(splat.alpha, 1.0f);
+  const Brush& brush = (*shading.brushes)[splat.brush];
+  const int level = brush.level_for_diameter(2.0f * splat.radius);
+  const ImageFloat& texture = brush.padded_level(level);
+  texels_ = texture.data();
+  stride_ = size_t(texture.width());
+  texture_width_ = texture.width() - 2;
+  texture_height_ = texture.height() - 2;
+  // Brush-square coordinates: the pixel offset from the centre, rotated by -rotation and
+  // scaled by 1 / (2 r), lies in [-1/2, 1/2]^2; in padded texels (texel centres at +0.5, one
+  // border texel) the square is tu in [0.5, w + 0.5], tv in [0.5, h + 0.5].
+  const float c = std::cos(splat.rotation), s = std::sin(splat.rotation);
+  const float inv_width = 1.0f / (2.0f * splat.radius);
+  du_dx_ = c * inv_width * texture_width_;
+  dv_dx_ = -s * inv_width * texture_height_;
+  du_dy_ = s * inv_width * texture_width_;
+  dv_dy_ = c * inv_width * texture_height_;
+  dx_du_ = du_dx_ != 0.0f ? 1.0f / du_dx_ : 0.0f;
+  dx_dv_ = dv_dx_ != 0.0f ? 1.0f / dv_dx_ : 0.0f;
+  const float support = brush.support_radius(level) * splat.radius;
+  support2_ = support * support;
+  if (shading.canvas != nullptr && shading.canvas_mapping != nullptr) {
+    canvas_ = shading.canvas;
+    mapping_ = &(*shading.canvas_mapping)[size_t(splat.stroke)];
+  }
+}
+
+void SplatSampler::rows(const PixelRect& clip, int& y0, int& y1) const {
+  y0 = std::max(bounds_.y0, clip.y0);
+  y1 = std::min(bounds_.y1, clip.y1());
+  if (std::max(bounds_.x0, clip.x0) >= std::min(bounds_.x1, clip.x1())) y1 = y0;
+}
+
+namespace {
+// Narrows [lo, hi] to the offsets x where a + slope * x lies in [min_value, max_value];
+// inverse_slope = 1 / slope, or 0 for a zero slope.
+void clip_linear_range(float a, float inverse_slope, float min_value, float max_value, float& lo,
+                       float& hi) {
+  if (inverse_slope == 0.0f) {
+    if (a < min_value || a > max_value) hi = lo - 1.0f;
+    return;
+  }
+  float x0 = (min_value - a) * inverse_slope, x1 = (max_value - a) * inverse_slope;
+  if (x0 > x1) std::swap(x0, x1);
+  lo = std::max(lo, x0);
+  hi = std::min(hi, x1);
+}
+}  // namespace
+
+bool SplatSampler::span(int y, const PixelRect& clip, int& x0, int& x1, float& tu,
+                        float& tv) const {
+  const float oy = float(y) + 0.5f - center_.y;
+  if (oy * oy >= support2_) return false;
+  // Pixel-centre offsets ox = x + 0.5 - cx inside the support disc and inside the square.
+  const float half_chord = std::sqrt(support2_ - oy * oy);
+  float lo = -half_chord, hi = half_chord;
+  const float tu_row = 0.5f * texture_width_ + 1.0f + oy * du_dy_;
+  const float tv_row = 0.5f * texture_height_ + 1.0f + oy * dv_dy_;
+  clip_linear_range(tu_row, dx_du_, 0.5f, texture_width_ + 0.5f, lo, hi);
+  clip_linear_range(tv_row, dx_dv_, 0.5f, texture_height_ + 0.5f, lo, hi);
+  if (lo > hi) return false;
+  x0 = std::max(clip.x0, int(std::ceil(center_.x + lo - 0.5f)));
+  x1 = std::min(clip.x1(), int(std::floor(center_.x + hi - 0.5f)) + 1);
+  if (x0 >= x1) return false;
+  const float ox0 = float(x0) + 0.5f - center_.x;
+  // Float rounding at the span ends may step a hair outside the square: clamp into the
+  // padded texture, whose border is zero.
+  const float max_u = float(texture_width_) + 0.999f, max_v = float(texture_height_) + 0.999f;
+  tu = std::clamp(tu_row + ox0 * du_dx_, 0.0f, max_u);
+  tv = std::clamp(tv_row + ox0 * dv_dx_, 0.0f, max_v);
+  const float tu_end = tu_row + (ox0 + float(x1 - 1 - x0)) * du_dx_;
+  const float tv_end = tv_row + (ox0 + float(x1 - 1 - x0)) * dv_dx_;
+  if (tu_end < 0.0f || tu_end > max_u || tv_end < 0.0f || tv_end > max_v) x1 = std::max(x0, x1 - 1);
+  return x0 < x1;
+}
+
+float SplatSampler::canvas_alpha(int x, int y) const {
+  return canvas_ ? canvas_->alpha(*mapping_, Vec2(x + 0.5, y + 0.5)) : 1.0f;
+}
+
+void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_splats_begin,
+                                  const uint32_t* tile_splats_end,
                                   const SplatShading& shading, const PixelRect& tile,
                                   const PixelRect& window, const Vec4f& background,
                                   ImageRGBA& color, ImageFloat& depth) {
-  // Per pixel of the tile: accumulated premultiplied colour, transmittance T = 1 - alpha,
-  // and the depth of the first fragment that shows.
+  // Per pixel of the tile: accumulated premultiplied colour and transmittance T = 1 - alpha
+  // side by side (one cache line holds four pixels), and the depth pass value.
   const size_t n = size_t(tile.width) * size_t(tile.height);
-  std::vector<Vec3f> accumulated(n, Vec3f(0.0f));
-  std::vector<float> transmittance(n, 1.0f);
-  std::vector<float> nearest(n, kEmptyDepth);
-  // Below this transmittance further fragments change the pixel by less than 1e-6.
-  constexpr float kOpaque = 1e-6f;
+  FrameVector<Vec4f> accumulated(n, Vec4f(0.0f, 0.0f, 0.0f, 1.0f));
+  FrameVector<float> nearest(n, kEmptyDepth);
+  // The depth pass takes the fragment that lifts the pixel's alpha to kVisibleAlpha.
   constexpr float kVisibleAlpha = 1.0f / 255.0f;
+  constexpr float kVisibleTransmittance = 1.0f - kVisibleAlpha;
 
-  for (const uint32_t index : tile_splats) {
-    const Splat& splat = splats[index];
-    const Vec3f premultiplied_unit = splat.color;
-    rasterize_splat(splat, shading, tile, [&](int x, int y, float alpha) {
-      const size_t i = size_t(y - tile.y0) * size_t(tile.width) + size_t(x - tile.x0);
-      const float t = transmittance[i];
-      if (t < kOpaque) return;
-      // Front to back: C += T alpha c, T *= 1 - alpha (the over operator, Eq. in §2.2.1).
-      accumulated[i] += (t * alpha) * premultiplied_unit;
-      transmittance[i] = t * (1.0f - alpha);
-      if (alpha >= kVisibleAlpha && nearest[i] == kEmptyDepth) nearest[i] = splat.depth;
-    });
+  for (const uint32_t* index = tile_splats_begin; index != tile_splats_end; ++index) {
+    const Splat& splat = splats[*index];
+    const SplatSampler sampler(splat, shading);
+    if (!sampler.visible()) continue;
+    const Vec3f color = splat.color;
+    // Front to back: C += T alpha c, T *= 1 - alpha (the over operator of §2.2.1).
+    const auto composite_fragment = [&](size_t i, float alpha) {
+      Vec4f& pixel = accumulated[i];
+      const float t = pixel.w;
+      const float weight = t * alpha;
+      pixel = Vec4f(pixel.x + weight * color.x, pixel.y + weight * color.y,
+                    pixel.z + weight * color.z, t - weight);
+      if (t > kVisibleTransmittance && pixel.w <= kVisibleTransmittance) nearest[i] = splat.depth;
+    };
+    int y0, y1;
+    sampler.rows(tile, y0, y1);
+    for (int y = y0; y < y1; ++y) {
+      int x0, x1;
+      float tu, tv;
+      if (!sampler.span(y, tile, x0, x1, tu, tv)) continue;
+      const size_t row = size_t(y - tile.y0) * size_t(tile.width) - size_t(tile.x0);
+      for (int x = x0; x < x1; ++x, tu += sampler.du_dx(), tv += sampler.dv_dx()) {
+        const size_t i = row + size_t(x);
+        if (accumulated[i].w < kOpaqueTransmittance) continue;
+        float alpha = sampler.alpha_at(tu, tv);
+        if (sampler.has_canvas()) alpha *= sampler.canvas_alpha(x, y);
+        composite_fragment(i, alpha);
+      }
+    }
   }
 
   for (int y = 0; y < tile.height; ++y)
     for (int x = 0; x < tile.width; ++x) {
       const size_t i = size_t(y) * size_t(tile.width) + size_t(x);
-      const float t = transmittance[i];
+      const Vec4f& pixel = accumulated[i];
+      const float t = pixel.w;
       const int wx = tile.x0 + x - window.x0, wy = tile.y0 + y - window.y0;
-      color.at(wx, wy) = Vec4f(accumulated[i] + t * Vec3f(background), 1.0f - t + t * background.w);
+      color.at(wx, wy) = Vec4f(pixel.x + t * background.x, pixel.y + t * background.y,
+                               pixel.z + t * background.z, 1.0f - t + t * background.w);
       depth.at(wx, wy) = nearest[i];
     }
 }

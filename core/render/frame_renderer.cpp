@@ -23,6 +23,18 @@ PixelRect checked_window(const Camera& camera, PixelRect window) {
 }
 }  // namespace
 
+namespace {
+// Once per process: keep freed blocks of 1 MiB and more in TBB's allocator (see
+// base/frame_memory.h), so the next frame reuses them instead of faulting in fresh pages.
+void retain_large_frame_buffers() {
+  static const bool once = [] {
+    scalable_allocation_mode(TBBMALLOC_SET_HUGE_SIZE_THRESHOLD, 1 << 20);
+    return true;
+  }();
+  (void)once;
+}
+}  // namespace
+
 FrameRenderer::FrameRenderer(const Camera& camera, Strokes strokes, std::vector<Brush> brushes,
                              std::optional<CanvasTexture> canvas_texture,
                              const RenderSettings& settings, PixelRect window)
@@ -32,6 +44,7 @@ FrameRenderer::FrameRenderer(const Camera& camera, Strokes strokes, std::vector<
       canvas_texture_(std::move(canvas_texture)),
       settings_(settings),
       grid_(checked_window(camera, window), settings.tile_size) {
+  retain_large_frame_buffers();
   if (brushes_.empty()) throw std::invalid_argument("at least one brush is needed");
   if (!std::isfinite(settings.depth_offset_per_stroke) || settings.depth_offset_per_stroke < 0.0)
     throw std::invalid_argument("depth offset per stroke must be a non-negative number");
@@ -46,9 +59,9 @@ void FrameRenderer::prepare() {
   stamping.canvas_texture = canvas_texture_.has_value();
   stamping.canvas_fades = settings_.canvas_fades;
   stamped_ = stamp_strokes(strokes_, camera_, stamping);
-  const std::vector<uint32_t> order =
+  const FrameVector<uint32_t> order =
       depth_offset_order(stamped_.splats, settings_.depth_offset_per_stroke);
-  tile_splats_ = bin_splats_to_tiles(stamped_.splats, order, grid_);
+  tile_bins_ = bin_splats_to_tiles(stamped_.splats, order, grid_);
   prepared_ = true;
 }
 
@@ -63,7 +76,7 @@ void FrameRenderer::render_tiles(int first, int count) {
     shading.canvas_mapping = &stamped_.canvas_mapping;
   }
   parallel_for_tiles(first, count, [&](int index) {
-    composite_tile_front_to_back(stamped_.splats, tile_splats_[size_t(index)], shading,
+    composite_tile_front_to_back(stamped_.splats, tile_bins_.begin(index), tile_bins_.end(index), shading,
                                  grid_.tile(index), grid_.window(), settings_.background, color_,
                                  depth_);
   });

@@ -67,7 +67,7 @@ class FrameRenderer {
   TileGrid grid_;
   bool prepared_ = false;
   StampedStrokes stamped_;
-  std::vector<std::vector<uint32_t>> tile_splats_;
+  TileBins tile_bins_;
   ImageRGBA color_;
   ImageFloat depth_;
 };

@@ -31,6 +31,24 @@ Brush::Brush(ImageFloat alpha) {
   levels_.push_back(std::move(alpha));
   while (levels_.back().width() > 1 || levels_.back().height() > 1)
     levels_.push_back(half_size(levels_.back()));
+  // A non-zero texel's bilinear footprint reaches one texel beyond its centre; a level's
+  // support is the farthest such point, in half-side units.
+  for (const ImageFloat& level : levels_) {
+    ImageFloat padded(level.width() + 2, level.height() + 2, 0.0f);
+    for (int y = 0; y < level.height(); ++y)
+      for (int x = 0; x < level.width(); ++x) padded.at(x + 1, y + 1) = level.at(x, y);
+    padded_levels_.push_back(std::move(padded));
+    float support = 0.0f;
+    const float w = float(level.width()), h = float(level.height());
+    for (int y = 0; y < level.height(); ++y)
+      for (int x = 0; x < level.width(); ++x) {
+        if (level.at(x, y) <= 0.0f) continue;
+        const float dx = (std::abs(x + 0.5f - 0.5f * w) + 1.0f) / (0.5f * w);
+        const float dy = (std::abs(y + 0.5f - 0.5f * h) + 1.0f) / (0.5f * h);
+        support = std::max(support, std::sqrt(dx * dx + dy * dy));
+      }
+    support_radius_.push_back(std::min(support, std::sqrt(2.0f)));
+  }
 }
 
 Brush Brush::soft_round(int size) {

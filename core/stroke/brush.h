@@ -24,6 +24,9 @@ class Brush {
   int width() const { return levels_.front().width(); }
   int height() const { return levels_.front().height(); }
   const ImageFloat& level(int index) const { return levels_[index]; }
+  // `level` with a border of one zero texel on every side, so that bilinear lookups anywhere
+  // in the brush square need no clamping: texel (i, j) of the level is (i + 1, j + 1) here.
+  const ImageFloat& padded_level(int index) const { return padded_levels_[index]; }
   int level_count() const { return int(levels_.size()); }
 
   // The mip level whose texels are about one screen pixel for a splat `diameter_px` wide.
@@ -32,9 +35,16 @@ class Brush {
   // Bilinear alpha at (u, v) in [0, 1]^2 over the splat's square (outside: 0), from `level`.
   float sample(int level, float u, float v) const;
 
+  // Distance from the square's centre, in units of half its side, beyond which the bilinear
+  // alpha of `level` is zero (about 1 for the soft round brush, up to sqrt(2) for a full
+  // square). Rasterisation visits only pixels within it.
+  float support_radius(int level) const { return support_radius_[level]; }
+
  private:
   explicit Brush(ImageFloat alpha);
   std::vector<ImageFloat> levels_;  // level 0 full size, each next one half as large
+  std::vector<ImageFloat> padded_levels_;
+  std::vector<float> support_radius_;  // per level
 };
 
 }  // namespace impasto

@@ -113,7 +113,7 @@ double screen_angle(const Vec2& from, const Vec2& to) {
 // faded by its distance to P_N relative to its own step (0 when they coincide, 1 when the next
 // step would have landed on P_N), so the stroke end changes continuously with its length.
 void stamp_run_in_screen_space(const std::vector<ViewPoint>& run, const StrokeStyle& style,
-                               bool perspective, float min_step_px, std::vector<Splat>& out) {
+                               bool perspective, float min_step_px, SplatList& out) {
   double t_next = 0.0, t_end = 0.0;
   double last_t = 0.0, last_step = 0.0;
   long last_index = -1;
@@ -151,7 +151,7 @@ void stamp_run_in_screen_space(const std::vector<ViewPoint>& run, const StrokeSt
 // width), so each keeps its jittered rotation, width and flow as the view changes. The same
 // end-point rule applies, measured in world units.
 void stamp_stroke_fixed_in_3d(const Strokes& strokes, int k, const Camera& camera,
-                              const StrokeStyle& style, std::vector<Splat>& out) {
+                              const StrokeStyle& style, SplatList& out) {
   const int first = strokes.stroke_start[k], last = strokes.stroke_start[k + 1];
   const HashRng rng(strokes.seed[k], 0x5354524f4b45ull);  // "STROKE"
   const double jitter_rotation = strokes.jitter_rotation[k];
@@ -248,12 +248,12 @@ StampedStrokes stamp_strokes(const Strokes& strokes, const Camera& camera,
   const int stroke_count = strokes.stroke_count();
   constexpr int kStrokesPerChunk = 64;
   const int chunk_count = (stroke_count + kStrokesPerChunk - 1) / kStrokesPerChunk;
-  std::vector<std::vector<Splat>> chunks(size_t(std::max(chunk_count, 0)));
+  std::vector<SplatList> chunks(size_t(std::max(chunk_count, 0)));
   StampedStrokes result;
   if (settings.canvas_texture) result.canvas_mapping.resize(size_t(stroke_count));
 
   tbb::parallel_for(0, chunk_count, [&](int chunk) {
-    std::vector<Splat>& out = chunks[chunk];
+    SplatList& out = chunks[chunk];
     const int end = std::min(stroke_count, (chunk + 1) * kStrokesPerChunk);
     for (int k = chunk * kStrokesPerChunk; k < end; ++k) {
       const StrokeStyle style{strokes.color[k],          strokes.flow[k],

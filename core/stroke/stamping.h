@@ -5,6 +5,7 @@
 // is always covered and the second-last splat fades with its distance to it (end-point
 // coherence), pressure scales width and flow, and jittered strokes fix their splats in 3D.
 #include "base/camera.h"
+#include "base/frame_memory.h"
 #include "stroke/canvas_texture.h"
 #include "stroke/strokes.h"
 
@@ -26,6 +27,8 @@ struct Splat {
   int32_t brush;          // brush index
 };
 
+using SplatList = FrameVector<Splat>;
+
 struct StampingSettings {
   bool canvas_texture = false;  // compute the per-stroke canvas texture mappings
   CanvasFadeRanges canvas_fades;
@@ -36,7 +39,7 @@ struct StampingSettings {
 
 struct StampedStrokes {
   // Splats stroke after stroke, each stroke's in order along it.
-  std::vector<Splat> splats;
+  SplatList splats;
   // Per stroke, when settings.canvas_texture is set: its canvas texture mapping (§2.1.5).
   std::vector<CanvasTextureMapping> canvas_mapping;
 };

@@ -1,7 +1,6 @@
 #include "stroke/strokes.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace impasto {
@@ -80,16 +79,17 @@ void validate_strokes(const Strokes& s, int brush_count) {
       fail(at_stroke(stroke) + " has a non-finite rotation jitter");
     for (int i = s.stroke_start[k]; i < s.stroke_start[k + 1]; ++i) {
       const Vec3f& p = s.position[i];
-      std::ostringstream where;
-      where << at_stroke(stroke) << " point " << (i - s.stroke_start[k]);
+      const auto where = [&] {
+        return at_stroke(stroke) + " point " + std::to_string(i - s.stroke_start[k]);
+      };
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        fail(where.str() + " has a non-finite position");
+        fail(where() + " has a non-finite position");
       if (!std::isfinite(s.world_radius[i]) || s.world_radius[i] < 0.0f)
-        fail(where.str() + " has a negative or non-finite world radius");
+        fail(where() + " has a negative or non-finite world radius");
       if (!std::isfinite(s.pressure[i]) || s.pressure[i] < 0.0f || s.pressure[i] > 1.0f)
-        fail(where.str() + " has a pressure outside [0, 1]");
+        fail(where() + " has a pressure outside [0, 1]");
       if (!std::isfinite(s.reference_screen[i].x) || !std::isfinite(s.reference_screen[i].y))
-        fail(where.str() + " has a non-finite reference screen position");
+        fail(where() + " has a non-finite reference screen position");
     }
   }
 }

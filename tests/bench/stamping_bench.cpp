@@ -29,11 +29,11 @@ double median_seconds(int runs, Fn&& fn) {
 int main() {
   const bench::SyntheticPainting painting = bench::make_portrait_scale_painting();
   size_t splats = 0;
-  const double stamping_s = median_seconds(7, [&] {
+  const double stamping_s = median_seconds(15, [&] {
     splats = stamp_strokes(painting.strokes, painting.camera, StampingSettings{}).splats.size();
   });
   size_t fragments = 0;
-  const double frame_s = median_seconds(7, [&] {
+  const double frame_s = median_seconds(15, [&] {
     FrameRenderer renderer(painting.camera, painting.strokes, {Brush::soft_round()}, std::nullopt,
                            RenderSettings{});
     renderer.render();
