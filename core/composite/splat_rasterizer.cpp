@@ -8,9 +8,11 @@
 namespace impasto {
 
 SplatBounds splat_bounds(const Splat& splat) {
-  // Half-extent of the rotated square of side 2r: r (|cos| + |sin|).
-  const float extent =
-      splat.radius * (std::abs(std::cos(splat.rotation)) + std::abs(std::sin(splat.rotation)));
+  // Half-extent of the rotated square of side 2r, r (|cos| + |sin|), grown by half a texel
+  // of the smallest level (kSmallestLevel texels across at most).
+  constexpr float kFootprintGrowth = 1.0f + 1.0f / float(kSmallestLevel);
+  const float extent = splat.radius * kFootprintGrowth *
+                       (std::abs(std::cos(splat.rotation)) + std::abs(std::sin(splat.rotation)));
   // Pixel x is covered when its centre x + 0.5 lies within the extent.
   return {int(std::ceil(splat.center.x - extent - 0.5f)),
           int(std::ceil(splat.center.y - extent - 0.5f)),
@@ -66,24 +68,32 @@ SplatSampler::SplatSampler(const Splat& splat, const SplatShading& shading) {
   center_ = splat.center;
   splat_alpha_ = std::min(splat.alpha, 1.0f);
   const Brush& brush = (*shading.brushes)[splat.brush];
-  const int level = brush.level_for_diameter(2.0f * splat.radius);
-  const ImageFloat& texture = brush.padded_level(level);
-  texels_ = texture.data();
-  stride_ = size_t(texture.width());
-  texture_width_ = texture.width() - 2;
-  texture_height_ = texture.height() - 2;
+  // Trilinear filtering: the two levels around the level of detail, weighted by its fraction.
+  const float lod = brush.level_of_detail(2.0f * splat.radius);
+  const int fine = int(lod), coarse = std::min(fine + 1, brush.level_count() - 1);
+  coarse_weight_ = lod - float(fine);
+  const auto level = [&](int index) {
+    const ImageFloat& padded = brush.padded_level(index);
+    return Level{padded.data(), size_t(padded.width()), float(padded.width() - 2 * kBrushPadding),
+                 float(padded.height() - 2 * kBrushPadding)};
+  };
+  fine_ = level(fine);
+  coarse_ = level(coarse);
+  // The coarse level's footprint is the wider one: half its texel beyond the square.
+  u_margin_ = 0.5f / coarse_.width;
+  v_margin_ = 0.5f / coarse_.height;
   // Brush-square coordinates: the pixel offset from the centre, rotated by -rotation and
-  // scaled by 1 / (2 r), lies in [-1/2, 1/2]^2; in padded texels (texel centres at +0.5, one
-  // border texel) the square is tu in [0.5, w + 0.5], tv in [0.5, h + 0.5].
+  // scaled by 1 / (2 r), plus 1/2, lies in [0, 1]^2 inside the square.
   const float c = std::cos(splat.rotation), s = std::sin(splat.rotation);
   const float inv_width = 1.0f / (2.0f * splat.radius);
-  du_dx_ = c * inv_width * texture_width_;
-  dv_dx_ = -s * inv_width * texture_height_;
-  du_dy_ = s * inv_width * texture_width_;
-  dv_dy_ = c * inv_width * texture_height_;
+  du_dx_ = c * inv_width;
+  dv_dx_ = -s * inv_width;
+  du_dy_ = s * inv_width;
+  dv_dy_ = c * inv_width;
   dx_du_ = du_dx_ != 0.0f ? 1.0f / du_dx_ : 0.0f;
   dx_dv_ = dv_dx_ != 0.0f ? 1.0f / dv_dx_ : 0.0f;
-  const float support = brush.support_radius(level) * splat.radius;
+  const float support =
+      std::max(brush.support_radius(fine), brush.support_radius(coarse)) * splat.radius;
   support2_ = support * support;
   if (shading.canvas != nullptr && shading.canvas_mapping != nullptr) {
     canvas_ = shading.canvas;
@@ -95,49 +105,6 @@ void SplatSampler::rows(const PixelRect& clip, int& y0, int& y1) const {
   y0 = std::max(bounds_.y0, clip.y0);
   y1 = std::min(bounds_.y1, clip.y1());
   if (std::max(bounds_.x0, clip.x0) >= std::min(bounds_.x1, clip.x1())) y1 = y0;
-}
-
-namespace {
-// Narrows [lo, hi] to the offsets x where a + slope * x lies in [min_value, max_value];
-// inverse_slope = 1 / slope, or 0 for a zero slope.
-void clip_linear_range(float a, float inverse_slope, float min_value, float max_value, float& lo,
-                       float& hi) {
-  if (inverse_slope == 0.0f) {
-    if (a < min_value || a > max_value) hi = lo - 1.0f;
-    return;
-  }
-  float x0 = (min_value - a) * inverse_slope, x1 = (max_value - a) * inverse_slope;
-  if (x0 > x1) std::swap(x0, x1);
-  lo = std::max(lo, x0);
-  hi = std::min(hi, x1);
-}
-}  // namespace
-
-bool SplatSampler::span(int y, const PixelRect& clip, int& x0, int& x1, float& tu,
-                        float& tv) const {
-  const float oy = float(y) + 0.5f - center_.y;
-  if (oy * oy >= support2_) return false;
-  // Pixel-centre offsets ox = x + 0.5 - cx inside the support disc and inside the square.
-  const float half_chord = std::sqrt(support2_ - oy * oy);
-  float lo = -half_chord, hi = half_chord;
-  const float tu_row = 0.5f * texture_width_ + 1.0f + oy * du_dy_;
-  const float tv_row = 0.5f * texture_height_ + 1.0f + oy * dv_dy_;
-  clip_linear_range(tu_row, dx_du_, 0.5f, texture_width_ + 0.5f, lo, hi);
-  clip_linear_range(tv_row, dx_dv_, 0.5f, texture_height_ + 0.5f, lo, hi);
-  if (lo > hi) return false;
-  x0 = std::max(clip.x0, int(std::ceil(center_.x + lo - 0.5f)));
-  x1 = std::min(clip.x1(), int(std::floor(center_.x + hi - 0.5f)) + 1);
-  if (x0 >= x1) return false;
-  const float ox0 = float(x0) + 0.5f - center_.x;
-  // Float rounding at the span ends may step a hair outside the square: clamp into the
-  // padded texture, whose border is zero.
-  const float max_u = float(texture_width_) + 0.999f, max_v = float(texture_height_) + 0.999f;
-  tu = std::clamp(tu_row + ox0 * du_dx_, 0.0f, max_u);
-  tv = std::clamp(tv_row + ox0 * dv_dx_, 0.0f, max_v);
-  const float tu_end = tu_row + (ox0 + float(x1 - 1 - x0)) * du_dx_;
-  const float tv_end = tv_row + (ox0 + float(x1 - 1 - x0)) * dv_dx_;
-  if (tu_end < 0.0f || tu_end > max_u || tv_end < 0.0f || tv_end > max_v) x1 = std::max(x0, x1 - 1);
-  return x0 < x1;
 }
 
 float SplatSampler::canvas_alpha(int x, int y) const {
@@ -158,7 +125,11 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
   constexpr float kVisibleAlpha = 1.0f / 255.0f;
   constexpr float kVisibleTransmittance = 1.0f - kVisibleAlpha;
 
-  for (const uint32_t* index = tile_splats_begin; index != tile_splats_end; ++index) {
+  // Pixels whose transmittance is still above kOpaqueTransmittance; once none is left, the
+  // splats behind cannot change the tile and are not visited.
+  size_t open_pixels = n;
+  for (const uint32_t* index = tile_splats_begin; index != tile_splats_end && open_pixels > 0;
+       ++index) {
     const Splat& splat = splats[*index];
     const SplatSampler sampler(splat, shading);
     if (!sampler.visible()) continue;
@@ -171,18 +142,19 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
       pixel = Vec4f(pixel.x + weight * color.x, pixel.y + weight * color.y,
                     pixel.z + weight * color.z, t - weight);
       if (t > kVisibleTransmittance && pixel.w <= kVisibleTransmittance) nearest[i] = splat.depth;
+      if (pixel.w < kOpaqueTransmittance) --open_pixels;
     };
     int y0, y1;
     sampler.rows(tile, y0, y1);
+    const float du_dx = sampler.du_dx(), dv_dx = sampler.dv_dx();
     for (int y = y0; y < y1; ++y) {
-      int x0, x1;
-      float tu, tv;
-      if (!sampler.span(y, tile, x0, x1, tu, tv)) continue;
-      const size_t row = size_t(y - tile.y0) * size_t(tile.width) - size_t(tile.x0);
-      for (int x = x0; x < x1; ++x, tu += sampler.du_dx(), tv += sampler.dv_dx()) {
-        const size_t i = row + size_t(x);
+      const SplatRowSpan span = sampler.span(y, tile);
+      float u = span.u, v = span.v;
+      const size_t row_start = size_t(y - tile.y0) * size_t(tile.width) - size_t(tile.x0);
+      for (int x = span.x0; x < span.x1; ++x, u += du_dx, v += dv_dx) {
+        const size_t i = row_start + size_t(x);
         if (accumulated[i].w < kOpaqueTransmittance) continue;
-        float alpha = sampler.alpha_at(tu, tv);
+        float alpha = sampler.alpha_at(u, v);
         if (sampler.has_canvas()) alpha *= sampler.canvas_alpha(x, y);
         composite_fragment(i, alpha);
       }

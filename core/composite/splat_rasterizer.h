@@ -8,12 +8,15 @@
 #include "stroke/canvas_texture.h"
 #include "stroke/stamping.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 namespace impasto {
 
-// The pixels a splat can touch: the box [x0, x1) x [y0, y1) around its rotated square.
+// The pixels a splat can touch: the box [x0, x1) x [y0, y1) around its rotated square,
+// grown by the half texel of the smallest brush level that bilinear filtering reaches past it.
 struct SplatBounds {
   int x0, y0, x1, y1;
 };
@@ -39,30 +42,33 @@ struct SplatShading {
   const std::vector<CanvasTextureMapping>* canvas_mapping = nullptr;  // per stroke, with canvas
 };
 
+// The pixels [x0, x1) of one row of a splat, and the brush-square coordinate (u, v) of
+// pixel x0; empty when x0 >= x1.
+struct SplatRowSpan {
+  int x0 = 0, x1 = 0;
+  float u = 0, v = 0;
+  bool empty() const { return x0 >= x1; }
+};
+
 // Walks one splat row by row. For each row it yields the span of pixels whose centres lie
-// inside both the brush square and the brush's support disc, and the brush texel coordinate
-// at the span's first pixel; alpha_at() then samples the brush bilinearly.
+// inside both the brush square and the brush's support disc, and the brush-square coordinate
+// (u, v) in [0, 1]^2 at the span's first pixel; alpha_at() then samples the brush with
+// trilinear filtering (bilinear in the two mip levels around the splat's level of detail).
 class SplatSampler {
  public:
   SplatSampler(const Splat& splat, const SplatShading& shading);
 
   // Rows [y0, y1) the splat can touch within `clip` (empty when y0 >= y1).
   void rows(const PixelRect& clip, int& y0, int& y1) const;
-  // The span [x0, x1) of row y within `clip`, and the padded-texel coordinate (tu, tv) of
-  // pixel x0; false when the row is empty.
-  bool span(int y, const PixelRect& clip, int& x0, int& x1, float& tu, float& tv) const;
-  // Texel-coordinate step per pixel along a row.
+  // The span of row y within `clip` (inline: it runs once per splat row).
+  inline SplatRowSpan span(int y, const PixelRect& clip) const;
+  // Brush-square coordinate step per pixel along a row.
   float du_dx() const { return du_dx_; }
   float dv_dx() const { return dv_dx_; }
-  // Brush alpha x splat alpha at padded-texel coordinate (tu, tv) inside the square.
-  float alpha_at(float tu, float tv) const {
-    const int iu = int(tu), iv = int(tv);
-    const float au = tu - float(iu), av = tv - float(iv);
-    const float* row0 = texels_ + size_t(iv) * stride_ + iu;
-    const float* row1 = row0 + stride_;
-    const float bottom = row0[0] + au * (row0[1] - row0[0]);
-    const float top = row1[0] + au * (row1[1] - row1[0]);
-    return (bottom + av * (top - bottom)) * splat_alpha_;
+  // Brush alpha x splat alpha at brush-square coordinate (u, v).
+  float alpha_at(float u, float v) const {
+    const float fine = fine_.sample(u, v);
+    return (fine + coarse_weight_ * (coarse_.sample(u, v) - fine)) * splat_alpha_;
   }
   // Canvas texture alpha at pixel (x, y), 1 without a canvas texture.
   float canvas_alpha(int x, int y) const;
@@ -70,14 +76,35 @@ class SplatSampler {
   bool visible() const { return visible_; }
 
  private:
+  // One padded mip level. In the coordinates used here texel k sits at integer k, so the
+  // level's texel j (centre at u = (j + 0.5) / w) is padded texel j + kBrushPadding at
+  // u w + kBrushPadding - 0.5. Bilinear interpolation falls to zero half a texel outside the
+  // square (u = -0.5 / w or 1 + 0.5 / w), where lookups stop.
+  struct Level {
+    const float* texels = nullptr;
+    size_t stride = 0;
+    float width = 0, height = 0;
+    float sample(float u, float v) const {
+      constexpr float kOffset = float(kBrushPadding) - 0.5f;
+      const float pu = u * width + kOffset, pv = v * height + kOffset;
+      const int iu = int(pu), iv = int(pv);
+      const float au = pu - float(iu), av = pv - float(iv);
+      const float* row0 = texels + size_t(iv) * stride + size_t(iu);
+      const float* row1 = row0 + stride;
+      const float bottom = row0[0] + au * (row0[1] - row0[0]);
+      const float top = row1[0] + au * (row1[1] - row1[0]);
+      return bottom + av * (top - bottom);
+    }
+  };
+
   bool visible_ = false;
   SplatBounds bounds_{};
   Vec2f center_;
-  const float* texels_ = nullptr;
-  size_t stride_ = 0;
-  int texture_width_ = 0, texture_height_ = 0;
+  Level fine_, coarse_;
+  float coarse_weight_ = 0;
   float du_dx_ = 0, dv_dx_ = 0, du_dy_ = 0, dv_dy_ = 0;
   float dx_du_ = 0, dx_dv_ = 0;  // 1 / du_dx, 1 / dv_dx (0 where the slope is 0)
+  float u_margin_ = 0, v_margin_ = 0;  // the footprint reaches this far outside [0, 1]
   float support2_ = 0;
   float splat_alpha_ = 0;
   const CanvasTexture* canvas_ = nullptr;
@@ -94,11 +121,10 @@ void rasterize_splat(const Splat& splat, const SplatShading& shading, const Pixe
   int y0, y1;
   sampler.rows(clip, y0, y1);
   for (int y = y0; y < y1; ++y) {
-    int x0, x1;
-    float tu, tv;
-    if (!sampler.span(y, clip, x0, x1, tu, tv)) continue;
-    for (int x = x0; x < x1; ++x, tu += sampler.du_dx(), tv += sampler.dv_dx()) {
-      float alpha = sampler.alpha_at(tu, tv);
+    const SplatRowSpan row = sampler.span(y, clip);
+    float u = row.u, v = row.v;
+    for (int x = row.x0; x < row.x1; ++x, u += sampler.du_dx(), v += sampler.dv_dx()) {
+      float alpha = sampler.alpha_at(u, v);
       if (sampler.has_canvas() && alpha > 0.0f) alpha *= sampler.canvas_alpha(x, y);
       if (alpha > 0.0f) fragment(x, y, alpha);
     }
@@ -118,6 +144,44 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
                                   const SplatShading& shading, const PixelRect& tile,
                                   const PixelRect& window, const Vec4f& background,
                                   ImageRGBA& color, ImageFloat& depth);
+
+namespace detail {
+// Narrows [lo, hi] to the offsets x where a + slope * x lies in [min_value, max_value];
+// inverse_slope = 1 / slope, or 0 for a zero slope.
+inline void clip_linear_range(float a, float inverse_slope, float min_value, float max_value,
+                              float& lo, float& hi) {
+  if (inverse_slope == 0.0f) {
+    if (a < min_value || a > max_value) hi = lo - 1.0f;
+    return;
+  }
+  const float x0 = (min_value - a) * inverse_slope, x1 = (max_value - a) * inverse_slope;
+  lo = std::max(lo, std::min(x0, x1));
+  hi = std::min(hi, std::max(x0, x1));
+}
+}  // namespace detail
+
+inline SplatRowSpan SplatSampler::span(int y, const PixelRect& clip) const {
+  SplatRowSpan row;
+  const float oy = float(y) + 0.5f - center_.y;
+  if (oy * oy >= support2_) return row;
+  // Pixel-centre offsets ox = x + 0.5 - cx inside the support disc and inside the square.
+  const float half_chord = std::sqrt(support2_ - oy * oy);
+  float lo = -half_chord, hi = half_chord;
+  const float u_row = 0.5f + oy * du_dy_, v_row = 0.5f + oy * dv_dy_;
+  detail::clip_linear_range(u_row, dx_du_, -u_margin_, 1.0f + u_margin_, lo, hi);
+  detail::clip_linear_range(v_row, dx_dv_, -v_margin_, 1.0f + v_margin_, lo, hi);
+  if (lo > hi) return row;
+  row.x0 = std::max(clip.x0, int(std::ceil(center_.x + lo - 0.5f)));
+  row.x1 = std::min(clip.x1(), int(std::floor(center_.x + hi - 0.5f)) + 1);
+  if (row.x0 >= row.x1) return row;
+  // Float rounding may step a hair past the footprint at the span ends; the padding has room
+  // for another half texel of the finest level (see kBrushPadding), so clamping the start is
+  // enough.
+  const float ox0 = float(row.x0) + 0.5f - center_.x;
+  row.u = std::clamp(u_row + ox0 * du_dx_, -u_margin_, 1.0f + u_margin_);
+  row.v = std::clamp(v_row + ox0 * dv_dx_, -v_margin_, 1.0f + v_margin_);
+  return row;
+}
 
 // The depth pass value where nothing was painted (Blender's convention).
 constexpr float kEmptyDepth = 1e10f;

@@ -29,14 +29,15 @@ ImageFloat half_size(const ImageFloat& image) {
 
 Brush::Brush(ImageFloat alpha) {
   levels_.push_back(std::move(alpha));
-  while (levels_.back().width() > 1 || levels_.back().height() > 1)
+  while (levels_.back().width() > kSmallestLevel && levels_.back().height() > kSmallestLevel)
     levels_.push_back(half_size(levels_.back()));
   // A non-zero texel's bilinear footprint reaches one texel beyond its centre; a level's
   // support is the farthest such point, in half-side units.
   for (const ImageFloat& level : levels_) {
-    ImageFloat padded(level.width() + 2, level.height() + 2, 0.0f);
+    ImageFloat padded(level.width() + 2 * kBrushPadding, level.height() + 2 * kBrushPadding, 0.0f);
     for (int y = 0; y < level.height(); ++y)
-      for (int x = 0; x < level.width(); ++x) padded.at(x + 1, y + 1) = level.at(x, y);
+      for (int x = 0; x < level.width(); ++x)
+        padded.at(x + kBrushPadding, y + kBrushPadding) = level.at(x, y);
     padded_levels_.push_back(std::move(padded));
     float support = 0.0f;
     const float w = float(level.width()), h = float(level.height());
@@ -47,7 +48,7 @@ Brush::Brush(ImageFloat alpha) {
         const float dy = (std::abs(y + 0.5f - 0.5f * h) + 1.0f) / (0.5f * h);
         support = std::max(support, std::sqrt(dx * dx + dy * dy));
       }
-    support_radius_.push_back(std::min(support, std::sqrt(2.0f)));
+    support_radius_.push_back(support);
   }
 }
 
@@ -105,10 +106,10 @@ Brush Brush::from_alpha(ImageFloat alpha) {
   return Brush(std::move(alpha));
 }
 
-int Brush::level_for_diameter(float diameter_px) const {
+float Brush::level_of_detail(float diameter_px) const {
   const float texels_per_pixel = float(std::max(width(), height())) / std::max(diameter_px, 1e-3f);
-  const int level = texels_per_pixel <= 1.0f ? 0 : int(std::floor(std::log2(texels_per_pixel)));
-  return std::min(level, level_count() - 1);
+  const float level = texels_per_pixel <= 1.0f ? 0.0f : std::log2(texels_per_pixel);
+  return std::min(level, float(level_count() - 1));
 }
 
 float Brush::sample(int level, float u, float v) const {

@@ -8,6 +8,9 @@
 
 namespace impasto {
 
+constexpr int kBrushPadding = 2;
+constexpr int kSmallestLevel = 4;
+
 class Brush {
  public:
   // The built-in soft round brush: alpha = (1 - r^2)^2 inside the unit disc, r the distance
@@ -24,20 +27,24 @@ class Brush {
   int width() const { return levels_.front().width(); }
   int height() const { return levels_.front().height(); }
   const ImageFloat& level(int index) const { return levels_[index]; }
-  // `level` with a border of one zero texel on every side, so that bilinear lookups anywhere
-  // in the brush square need no clamping: texel (i, j) of the level is (i + 1, j + 1) here.
+  // `level` with a border of kBrushPadding zero texels on every side, so that bilinear
+  // lookups in and around the brush square need no clamping: texel (i, j) of the level is
+  // (i + kBrushPadding, j + kBrushPadding) here.
   const ImageFloat& padded_level(int index) const { return padded_levels_[index]; }
   int level_count() const { return int(levels_.size()); }
 
-  // The mip level whose texels are about one screen pixel for a splat `diameter_px` wide.
-  int level_for_diameter(float diameter_px) const;
+  // The continuous mip level at which texels are one screen pixel for a splat `diameter_px`
+  // wide: log2(texels per pixel), clamped to [0, level_count() - 1]. Splats blend the two
+  // levels around it (trilinear filtering), so their look changes continuously with size.
+  // The chain stops at the first level with a side of kSmallestLevel texels or less.
+  float level_of_detail(float diameter_px) const;
 
   // Bilinear alpha at (u, v) in [0, 1]^2 over the splat's square (outside: 0), from `level`.
   float sample(int level, float u, float v) const;
 
   // Distance from the square's centre, in units of half its side, beyond which the bilinear
-  // alpha of `level` is zero (about 1 for the soft round brush, up to sqrt(2) for a full
-  // square). Rasterisation visits only pixels within it.
+  // alpha of `level` is zero (about 1 for the soft round brush; a full square reaches past
+  // its corners by one texel). Rasterisation visits only pixels within it.
   float support_radius(int level) const { return support_radius_[level]; }
 
  private:
