@@ -1,0 +1,36 @@
+"""impasto: painterly 3D animation. Brush strokes painted in space around proxy meshes,
+rendered by the IMPASTO engine and drawn in the 3D viewport.
+
+The add-on is split by role (as BlendLuxCore is): ``properties`` (data stored in the .blend),
+``operators``, ``engine`` (the render engine), ``ui`` (panels), ``draw`` (viewport drawing)
+register Blender classes; ``export`` turns depsgraph data into arrays for the core module;
+``api`` is the Python API that samples and tools use; ``layer_mesh`` stores strokes in mesh
+attributes.
+"""
+
+bl_info = {
+    "name": "impasto",
+    "author": "impasto developers",
+    "version": (0, 1, 0),
+    "blender": (3, 4, 0),
+    "location": "Render Properties > Render Engine > impasto; 3D View > Sidebar > impasto",
+    "description": "Painterly 3D animation: brush strokes in space, rendered by brush stamping",
+    "category": "Render",
+}
+
+from . import core_module, properties, operators, engine, ui, draw  # noqa: E402
+
+# Registered in this order, unregistered in reverse.
+_packages = (properties, operators, engine, ui, draw)
+
+
+def register():
+    for package in _packages:
+        package.register()
+    if core_module.import_error is not None:
+        print(f"impasto: {core_module.import_error}")
+
+
+def unregister():
+    for package in reversed(_packages):
+        package.unregister()

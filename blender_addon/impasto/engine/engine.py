@@ -1,0 +1,109 @@
+"""Final renders of stroke layers through `_impasto.FrameRenderer`.
+
+One frame: camera and strokes from the depsgraph, stamping and binning (`prepare`), tiles
+rendered in batches with progress, stats and Esc checked between batches, then the Combined
+and Depth passes of the render window (the border when one is set).
+"""
+import time
+
+import bpy
+import numpy as np
+
+from .. import core_module
+from ..export import camera as camera_export
+from ..export import strokes as stroke_export
+
+# Tiles rendered between two checks for Esc / progress updates.
+TILES_PER_BATCH = 4
+# Depth where nothing is painted (the core's value, also Blender's empty Z).
+EMPTY_DEPTH = 1e10
+
+
+def background_color(scene):
+    """Premultiplied RGBA under the painting: transparent with Film > Transparent, else the
+    world colour (black without a world), opaque."""
+    if scene.render.film_transparent:
+        return (0.0, 0.0, 0.0, 0.0)
+    if scene.world is None:
+        return (0.0, 0.0, 0.0, 1.0)
+    red, green, blue = scene.world.color
+    return (red, green, blue, 1.0)
+
+
+class IMPASTO_RenderEngine(bpy.types.RenderEngine):
+    bl_idname = "IMPASTO"
+    bl_label = "impasto"
+    bl_use_preview = False
+    bl_use_postprocess = True
+    bl_use_eevee_viewport = True
+
+    def update_render_passes(self, scene=None, renderlayer=None):
+        self.register_pass(scene, renderlayer, "Combined", 4, "RGBA", 'COLOR')
+        if renderlayer.use_pass_z:
+            self.register_pass(scene, renderlayer, "Depth", 1, "Z", 'VALUE')
+
+    def render(self, depsgraph):
+        try:
+            self._render_frame(depsgraph)
+        except (ValueError, RuntimeError) as error:
+            message = f"impasto: {error}"
+            self.error_set(message)
+            self.report({'ERROR'}, message)
+
+    def _render_frame(self, depsgraph):
+        impasto = core_module.require()
+        scene = depsgraph.scene
+        render = scene.render
+        x0, y0, width, height = camera_export.render_window(render)
+        if width <= 0 or height <= 0:
+            raise ValueError("the render border is empty")
+        if scene.camera is None:
+            raise ValueError("the scene has no camera")
+        camera_object = scene.camera.evaluated_get(depsgraph)
+        camera = camera_export.camera_from_object(camera_object, render)
+        background = background_color(scene)
+
+        self.update_stats("", "impasto: gathering strokes")
+        gathered = stroke_export.gather_strokes(depsgraph)
+        if gathered.stroke_count == 0:
+            combined = np.empty((height, width, 4), np.float32)
+            combined[:] = background
+            self._write_result(scene, width, height, combined,
+                               np.full((height, width), EMPTY_DEPTH, np.float32))
+            return
+
+        settings = scene.impasto
+        renderer = impasto.FrameRenderer(
+            camera, gathered.strokes, gathered.brushes,
+            settings=impasto.RenderSettings(
+                method=settings.method, depth_offset_per_stroke=settings.depth_offset_per_stroke,
+                tile_size=settings.tile_size, background=background),
+            window=(x0, y0, width, height))
+        self.update_stats("", f"impasto: stamping {gathered.stroke_count} strokes")
+        renderer.prepare()
+        tile_count = renderer.tile_count
+        started = time.monotonic()
+        for first in range(0, tile_count, TILES_PER_BATCH):
+            if self.test_break():
+                return
+            count = min(TILES_PER_BATCH, tile_count - first)
+            self.update_stats("", f"impasto: {renderer.stroke_count} strokes / "
+                                  f"{renderer.splat_count} splats / tile {first + count} of "
+                                  f"{tile_count}")
+            renderer.render_tiles(first, count)
+            self.update_progress((first + count) / tile_count)
+        self.update_stats("", f"impasto: {renderer.stroke_count} strokes / {renderer.splat_count}"
+                              f" splats / {tile_count} tiles in {time.monotonic() - started:.2f} s")
+        self._write_result(scene, width, height, np.asarray(renderer.combined()),
+                           np.asarray(renderer.depth()))
+
+    def _write_result(self, scene, width, height, combined, depth):
+        # The result covers the render window; Blender places it in the full frame (border
+        # without crop) itself.
+        result = self.begin_result(0, 0, width, height)
+        layer = result.layers[0]
+        layer.passes["Combined"].rect = np.ascontiguousarray(combined, np.float32).reshape(-1, 4)
+        depth_pass = layer.passes.find_by_name("Depth", "")
+        if depth_pass is not None:
+            depth_pass.rect = np.ascontiguousarray(depth, np.float32).reshape(-1, 1)
+        self.end_result(result)

@@ -1,0 +1,2 @@
+"""Depsgraph and datablocks to arrays and core objects: cameras, strokes, brushes.
+No Blender classes are registered here."""

@@ -1,0 +1,110 @@
+"""Stroke layers of a depsgraph gathered into one `_impasto.Strokes` in world space."""
+import numpy as np
+
+from .. import core_module, layer_mesh
+from . import brushes as brush_export
+
+
+def is_stroke_layer(obj):
+    return obj is not None and obj.type == 'MESH' and obj.impasto.is_layer
+
+
+def visible_layer_instances(depsgraph):
+    """(evaluated layer object, 4x4 world matrix as numpy) of every visible stroke layer,
+    instanced ones included, in depsgraph order."""
+    instances = []
+    for instance in depsgraph.object_instances:
+        obj = instance.object
+        if is_stroke_layer(obj):
+            instances.append((obj, np.array(instance.matrix_world, dtype=np.float64)))
+    return instances
+
+
+def layer_to_world(strokes, matrix_world):
+    """Local layer arrays (layer_mesh.read_strokes) to world positions and radii: positions
+    through the 4x4 matrix, radii scaled by the matrix's mean scale (cube root of |det|)."""
+    linear = matrix_world[:3, :3]
+    position = strokes["position"].astype(np.float64) @ linear.T + matrix_world[:3, 3]
+    radius_scale = abs(np.linalg.det(linear)) ** (1.0 / 3.0)
+    return position.astype(np.float32), (strokes["world_radius"] * radius_scale).astype(np.float32)
+
+
+def core_strokes(arrays, position, world_radius, brush_offset=0):
+    """`_impasto.Strokes` from layer arrays with the given world positions and radii."""
+    impasto = core_module.require()
+    return impasto.Strokes(
+        position=position, world_radius=world_radius, pressure=arrays["pressure"],
+        reference_screen=arrays["reference_screen"], stroke_start=arrays["stroke_start"],
+        color=arrays["color"], width_px=arrays["width_px"], spacing=arrays["spacing"],
+        flow=arrays["flow"], stroke_number=arrays["stroke_number"], seed=arrays["seed"],
+        brush=(arrays["brush"] + brush_offset).astype(np.int32),
+        pressure_width=arrays["pressure_width"], pressure_flow=arrays["pressure_flow"],
+        jitter_rotation=arrays["jitter_rotation"], jitter_flow=arrays["jitter_flow"],
+        jitter_width=arrays["jitter_width"])
+
+
+class GatheredStrokes:
+    """All visible strokes of a depsgraph: `strokes` (_impasto.Strokes, world space),
+    `brushes` (list of _impasto.Brush) and, when asked for, `brush_alphas` (list of (H,W)
+    float32 arrays, same order) for viewport textures."""
+
+    def __init__(self, strokes, brushes, brush_alphas):
+        self.strokes = strokes
+        self.brushes = brushes
+        self.brush_alphas = brush_alphas
+
+    @property
+    def stroke_count(self):
+        return 0 if self.strokes is None else self.strokes.stroke_count
+
+
+def gather_strokes(depsgraph, with_brush_alphas=False):
+    """Every visible stroke layer of `depsgraph` in one `_impasto.Strokes` (world positions =
+    evaluated matrix_world @ local), with the brushes of all layers concatenated and each
+    layer's brush indices offset accordingly. Raises ValueError naming the layer and stroke
+    on bad strokes, RuntimeError on brush images that cannot be loaded."""
+    impasto = core_module.require()
+    combined = None
+    brushes, brush_alphas = [], []
+    for obj, matrix_world in visible_layer_instances(depsgraph):
+        arrays = layer_mesh.read_strokes(obj.data)
+        if len(arrays["stroke_start"]) < 2:
+            continue
+        layer_name = obj.name
+        layer_brushes = list(obj.impasto.brushes)
+        used = np.unique(arrays["brush"])
+        if used[0] < 0 or used[-1] >= len(layer_brushes):
+            bad = int(used[0] if used[0] < 0 else used[-1])
+            stroke = int(np.flatnonzero(arrays["brush"] == bad)[0])
+            raise ValueError(f"stroke layer '{layer_name}': stroke {stroke} uses brush {bad} but "
+                             f"the layer has {len(layer_brushes)} brush(es)")
+        position, world_radius = layer_to_world(arrays, matrix_world)
+        strokes = core_strokes(arrays, position, world_radius, brush_offset=len(brushes))
+        for brush in layer_brushes:
+            brushes.append(brush_export.core_brush(brush, layer_name))
+            if with_brush_alphas:
+                brush_alphas.append(brush_export.brush_alpha(brush, layer_name))
+        try:
+            strokes.validate(len(brushes))
+        except ValueError as error:
+            raise ValueError(f"stroke layer '{layer_name}': {error}") from None
+        if combined is None:
+            combined = strokes
+        else:
+            combined.append(strokes)
+    if combined is None:
+        combined = impasto.Strokes(**empty_stroke_arrays())
+    return GatheredStrokes(combined, brushes, brush_alphas)
+
+
+def empty_stroke_arrays():
+    """Keyword arrays of a `Strokes` with no stroke."""
+    float_point = np.zeros(0, np.float32)
+    return dict(position=np.zeros((0, 3), np.float32), world_radius=float_point,
+                pressure=float_point, reference_screen=np.zeros((0, 2), np.float32),
+                stroke_start=np.zeros(1, np.int32), color=np.zeros((0, 3), np.float32),
+                width_px=float_point, spacing=float_point, flow=float_point,
+                stroke_number=np.zeros(0, np.int32), seed=np.zeros(0, np.uint32),
+                brush=np.zeros(0, np.int32), pressure_width=float_point,
+                pressure_flow=float_point, jitter_rotation=float_point, jitter_flow=float_point,
+                jitter_width=float_point)

@@ -1,0 +1,76 @@
+"""Render properties panels of the IMPASTO engine."""
+import bpy
+
+from .. import core_module
+
+
+def draw_core_status(layout):
+    """A clear error box when the core module cannot be used."""
+    if core_module.import_error is not None:
+        box = layout.box()
+        box.alert = True
+        for number, line in enumerate(_wrap(core_module.import_error, 60)):
+            box.label(text=line, icon='ERROR' if number == 0 else 'BLANK1')
+
+
+def _wrap(text, width):
+    lines, line = [], ""
+    for word in text.split():
+        if line and len(line) + 1 + len(word) > width:
+            lines.append(line)
+            line = word
+        else:
+            line = f"{line} {word}" if line else word
+    return lines + [line]
+
+
+class ImpastoRenderPanel:
+    bl_space_type = 'PROPERTIES'
+    bl_region_type = 'WINDOW'
+    bl_context = "render"
+    COMPAT_ENGINES = {'IMPASTO'}
+
+    @classmethod
+    def poll(cls, context):
+        return context.engine in cls.COMPAT_ENGINES
+
+
+class IMPASTO_PT_render_settings(ImpastoRenderPanel, bpy.types.Panel):
+    bl_label = "impasto"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        draw_core_status(layout)
+        settings = context.scene.impasto
+        layout.prop(settings, "method")
+        layout.prop(settings, "depth_offset_per_stroke")
+        layout.prop(settings, "tile_size")
+
+
+class IMPASTO_PT_film(ImpastoRenderPanel, bpy.types.Panel):
+    bl_label = "Film"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        layout.prop(context.scene.render, "film_transparent", text="Transparent")
+        if not context.scene.render.film_transparent:
+            if context.scene.world is not None:
+                layout.prop(context.scene.world, "color", text="Background")
+            else:
+                layout.label(text="No world: black background")
+
+
+class IMPASTO_PT_passes(ImpastoRenderPanel, bpy.types.Panel):
+    bl_label = "Passes"
+    bl_context = "view_layer"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        layout.prop(context.view_layer, "use_pass_combined")
+        layout.prop(context.view_layer, "use_pass_z")
