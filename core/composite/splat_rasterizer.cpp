@@ -111,6 +111,35 @@ float SplatSampler::canvas_alpha(int x, int y) const {
   return canvas_ ? canvas_->alpha(*mapping_, Vec2(x + 0.5, y + 0.5)) : 1.0f;
 }
 
+namespace {
+// One bit per pixel of a tile, set once the pixel is opaque (transmittance below
+// kOpaqueTransmittance), so that splat rows over opaque pixels are skipped a word at a time.
+class OpaqueMask {
+ public:
+  OpaqueMask(int width, int height)
+      : words_per_row_(size_t(width + 63) / 64), bits_(words_per_row_ * size_t(height), 0) {}
+
+  void set(int x, int y) { bits_[word(x, y)] |= uint64_t(1) << (x & 63); }
+
+  // True if every pixel of [x0, x1) in row y is opaque (x relative to the tile).
+  bool all_set(int y, int x0, int x1) const {
+    for (int x = x0; x < x1;) {
+      const int end = std::min(x1, (x & ~63) + 64);
+      const int count = end - x;
+      const uint64_t wanted = (count == 64 ? ~uint64_t(0) : ((uint64_t(1) << count) - 1)) << (x & 63);
+      if ((bits_[word(x, y)] & wanted) != wanted) return false;
+      x = end;
+    }
+    return true;
+  }
+
+ private:
+  size_t word(int x, int y) const { return size_t(y) * words_per_row_ + size_t(x >> 6); }
+  size_t words_per_row_;
+  FrameVector<uint64_t> bits_;
+};
+}  // namespace
+
 void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_splats_begin,
                                   const uint32_t* tile_splats_end,
                                   const SplatShading& shading, const PixelRect& tile,
@@ -125,30 +154,45 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
   constexpr float kVisibleAlpha = 1.0f / 255.0f;
   constexpr float kVisibleTransmittance = 1.0f - kVisibleAlpha;
 
-  // Pixels whose transmittance is still above kOpaqueTransmittance; once none is left, the
-  // splats behind cannot change the tile and are not visited.
+  // Pixels whose transmittance fell below kOpaqueTransmittance take no more fragments: they
+  // are counted (the tile is done when none is left open) and marked in a bit mask, so that
+  // splats, and rows of splats, that only cover opaque pixels are skipped.
   size_t open_pixels = n;
+  OpaqueMask opaque(tile.width, tile.height);
+  const auto covers_only_opaque = [&](int y0, int y1, int x0, int x1) {
+    for (int y = y0; y < y1; ++y)
+      if (!opaque.all_set(y - tile.y0, x0 - tile.x0, x1 - tile.x0)) return false;
+    return true;
+  };
   for (const uint32_t* index = tile_splats_begin; index != tile_splats_end && open_pixels > 0;
        ++index) {
     const Splat& splat = splats[*index];
+    const SplatBounds bounds = splat_bounds(splat);
+    const int bx0 = std::max(bounds.x0, tile.x0), bx1 = std::min(bounds.x1, tile.x1());
+    const int by0 = std::max(bounds.y0, tile.y0), by1 = std::min(bounds.y1, tile.y1());
+    if (bx0 >= bx1 || by0 >= by1 || covers_only_opaque(by0, by1, bx0, bx1)) continue;
     const SplatSampler sampler(splat, shading);
     if (!sampler.visible()) continue;
     const Vec3f color = splat.color;
     // Front to back: C += T alpha c, T *= 1 - alpha (the over operator of §2.2.1).
-    const auto composite_fragment = [&](size_t i, float alpha) {
+    const auto composite_fragment = [&](size_t i, int x, int y, float alpha) {
       Vec4f& pixel = accumulated[i];
       const float t = pixel.w;
       const float weight = t * alpha;
       pixel = Vec4f(pixel.x + weight * color.x, pixel.y + weight * color.y,
                     pixel.z + weight * color.z, t - weight);
       if (t > kVisibleTransmittance && pixel.w <= kVisibleTransmittance) nearest[i] = splat.depth;
-      if (pixel.w < kOpaqueTransmittance) --open_pixels;
+      if (pixel.w < kOpaqueTransmittance) {
+        --open_pixels;
+        opaque.set(x - tile.x0, y - tile.y0);
+      }
     };
     int y0, y1;
     sampler.rows(tile, y0, y1);
     const float du_dx = sampler.du_dx(), dv_dx = sampler.dv_dx();
     for (int y = y0; y < y1; ++y) {
       const SplatRowSpan span = sampler.span(y, tile);
+      if (span.empty() || opaque.all_set(y - tile.y0, span.x0 - tile.x0, span.x1 - tile.x0)) continue;
       float u = span.u, v = span.v;
       const size_t row_start = size_t(y - tile.y0) * size_t(tile.width) - size_t(tile.x0);
       for (int x = span.x0; x < span.x1; ++x, u += du_dx, v += dv_dx) {
@@ -156,7 +200,7 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
         if (accumulated[i].w < kOpaqueTransmittance) continue;
         float alpha = sampler.alpha_at(u, v);
         if (sampler.has_canvas()) alpha *= sampler.canvas_alpha(x, y);
-        composite_fragment(i, alpha);
+        composite_fragment(i, x, y, alpha);
       }
     }
   }
