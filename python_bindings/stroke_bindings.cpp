@@ -85,7 +85,16 @@ void bind_stroke(py::module_& m) {
           "from_alpha", [](const Array<float>& alpha) { return Brush::from_alpha(alpha_image(alpha)); },
           py::arg("alpha"), "(H,W) alpha in [0,1], row 0 at the bottom.")
       .def_property_readonly("width", &Brush::width)
-      .def_property_readonly("height", &Brush::height);
+      .def_property_readonly("height", &Brush::height)
+      .def_property_readonly(
+          "alpha",
+          [](const Brush& brush) {
+            const ImageFloat& level = brush.level(0);
+            Array<float> out({size_t(level.height()), size_t(level.width())});
+            std::copy(level.data(), level.data() + level.pixel_count(), out.mutable_data());
+            return out;
+          },
+          "(H,W) alpha of the full-size level, row 0 at the bottom.");
 
   py::class_<CanvasTexture>(m, "CanvasTexture", "A repeating alpha texture in paint-time screen space.")
       .def_static("from_file", &CanvasTexture::from_file, py::arg("path"), py::arg("tile_px"),

@@ -11,6 +11,7 @@ import numpy as np
 
 from .. import core_module
 from ..export import camera as camera_export
+from ..export import brushes as brush_export
 from ..export import strokes as stroke_export
 
 # Tiles rendered between two checks for Esc / progress updates.
@@ -75,6 +76,7 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
         settings = scene.impasto
         renderer = impasto.FrameRenderer(
             camera, gathered.strokes, gathered.brushes,
+            canvas_texture=brush_export.canvas_texture(settings),
             settings=impasto.RenderSettings(
                 method=settings.method, depth_offset_per_stroke=settings.depth_offset_per_stroke,
                 tile_size=settings.tile_size, background=background),

@@ -19,10 +19,8 @@ _brush_cache = {}  # image key -> _impasto.Brush
 
 
 def soft_round_alpha(size=SOFT_ROUND_SIZE):
-    """The core's soft round brush: alpha = (1 - r^2)^2 inside the unit disc (texel centres)."""
-    coordinate = (np.arange(size, dtype=np.float32) + 0.5) / size * 2.0 - 1.0
-    r2 = coordinate[None, :] ** 2 + coordinate[:, None] ** 2
-    return np.where(r2 < 1.0, (1.0 - r2) ** 2, 0.0).astype(np.float32)
+    """(size, size) float32 alpha of the core's built-in soft round brush."""
+    return np.asarray(core_module.require().Brush.soft_round(size).alpha)
 
 
 def _image_key(image):
@@ -82,3 +80,15 @@ def core_brush(brush, layer_name):
     if key not in _brush_cache:
         _brush_cache[key] = impasto.Brush.from_alpha(alpha)
     return _brush_cache[key]
+
+
+def canvas_texture(render_settings):
+    """`_impasto.CanvasTexture` of the scene's render settings (Scene.impasto), or None when
+    the canvas texture is off. RuntimeError when its image cannot be loaded."""
+    if not render_settings.use_canvas_texture:
+        return None
+    image = render_settings.canvas_texture
+    if image is None:
+        raise ValueError("the canvas texture is on but has no image (Render Properties > impasto)")
+    alpha = image_alpha(image.original, "canvas texture image")
+    return core_module.require().CanvasTexture.from_alpha(alpha, render_settings.canvas_tile_px)

@@ -47,6 +47,11 @@ class IMPASTO_PT_render_settings(ImpastoRenderPanel, bpy.types.Panel):
         layout.prop(settings, "method")
         layout.prop(settings, "depth_offset_per_stroke")
         layout.prop(settings, "tile_size")
+        layout.prop(settings, "use_canvas_texture")
+        column = layout.column()
+        column.active = settings.use_canvas_texture
+        column.template_ID(settings, "canvas_texture", open="image.open")
+        column.prop(settings, "canvas_tile_px")
 
 
 class IMPASTO_PT_film(ImpastoRenderPanel, bpy.types.Panel):
