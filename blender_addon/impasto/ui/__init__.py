@@ -1,5 +1,6 @@
-"""Panels: render settings, stroke layers, viewport; and Blender's own panels made available
-to the IMPASTO engine through COMPAT_ENGINES. Registered in order, unregistered in reverse."""
+"""Panels: render settings, stroke layers, viewport; the Add menu entry; and Blender's own
+panels made available to the IMPASTO engine through COMPAT_ENGINES. Registered in order,
+unregistered in reverse."""
 import bpy
 
 from . import compat, layer, render, viewport
@@ -15,13 +16,22 @@ classes = (
 )
 
 
+def draw_add_menu(self, context):
+    """Add > impasto Stroke Layer in the 3D view, next to Blender's own object types."""
+    self.layout.separator()
+    self.layout.operator("impasto.new_stroke_layer", text="impasto Stroke Layer",
+                         icon='BRUSH_DATA')
+
+
 def register():
     for cls in classes:
         bpy.utils.register_class(cls)
     compat.register()
+    bpy.types.VIEW3D_MT_add.append(draw_add_menu)
 
 
 def unregister():
+    bpy.types.VIEW3D_MT_add.remove(draw_add_menu)
     compat.unregister()
     for cls in reversed(classes):
         bpy.utils.unregister_class(cls)
