@@ -66,12 +66,15 @@ SplatSampler::SplatSampler(const Splat& splat, const SplatShading& shading) {
   visible_ = true;
   bounds_ = splat_bounds(splat);
   center_ = splat.center;
+  centre_column_ = splat.center.x - 0.5f;
   splat_alpha_ = std::min(splat.alpha, 1.0f);
   const Brush& brush = (*shading.brushes)[splat.brush];
-  // Trilinear filtering: the two levels around the level of detail, weighted by its fraction.
+  // Trilinear filtering: the two levels around the level of detail; the coarse one's weight
+  // ramps from 0 to 1 as the fraction of the level goes from kBlendStart to 1.
+  constexpr float kBlendStart = 0.75f;
   const float lod = brush.level_of_detail(2.0f * splat.radius);
   const int fine = int(lod), coarse = std::min(fine + 1, brush.level_count() - 1);
-  coarse_weight_ = lod - float(fine);
+  coarse_weight_ = std::max(0.0f, (lod - float(fine) - kBlendStart) / (1.0f - kBlendStart));
   const auto level = [&](int index) {
     const ImageFloat& padded = brush.padded_level(index);
     return Level{padded.data(), size_t(padded.width()), float(padded.width() - 2 * kBrushPadding),
@@ -189,15 +192,15 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
     };
     int y0, y1;
     sampler.rows(tile, y0, y1);
-    const float du_dx = sampler.du_dx(), dv_dx = sampler.dv_dx();
     for (int y = y0; y < y1; ++y) {
       const SplatRowSpan span = sampler.span(y, tile);
       if (span.empty() || opaque.all_set(y - tile.y0, span.x0 - tile.x0, span.x1 - tile.x0)) continue;
-      float u = span.u, v = span.v;
       const size_t row_start = size_t(y - tile.y0) * size_t(tile.width) - size_t(tile.x0);
-      for (int x = span.x0; x < span.x1; ++x, u += du_dx, v += dv_dx) {
+      for (int x = span.x0; x < span.x1; ++x) {
         const size_t i = row_start + size_t(x);
         if (accumulated[i].w < kOpaqueTransmittance) continue;
+        float u, v;
+        sampler.uv(span, x, u, v);
         float alpha = sampler.alpha_at(u, v);
         if (sampler.has_canvas()) alpha *= sampler.canvas_alpha(x, y);
         composite_fragment(i, x, y, alpha);

@@ -42,18 +42,21 @@ struct SplatShading {
   const std::vector<CanvasTextureMapping>* canvas_mapping = nullptr;  // per stroke, with canvas
 };
 
-// The pixels [x0, x1) of one row of a splat, and the brush-square coordinate (u, v) of
-// pixel x0; empty when x0 >= x1.
+// The pixels [x0, x1) of one row of a splat, and the brush-square coordinate (u, v) where
+// the row crosses the splat's centre column; empty when x0 >= x1.
 struct SplatRowSpan {
   int x0 = 0, x1 = 0;
-  float u = 0, v = 0;
+  float u_centre = 0, v_centre = 0;
   bool empty() const { return x0 >= x1; }
 };
 
 // Walks one splat row by row. For each row it yields the span of pixels whose centres lie
 // inside both the brush square and the brush's support disc, and the brush-square coordinate
 // (u, v) in [0, 1]^2 at the span's first pixel; alpha_at() then samples the brush with
-// trilinear filtering (bilinear in the two mip levels around the splat's level of detail).
+// trilinear filtering (bilinear in the two mip levels around the splat's level of detail),
+// blending the two levels only over the last quarter of each level's range, where the next
+// one takes over: the alpha stays continuous in splat size, and three splats in four pay for
+// one level only.
 class SplatSampler {
  public:
   SplatSampler(const Splat& splat, const SplatShading& shading);
@@ -62,12 +65,18 @@ class SplatSampler {
   void rows(const PixelRect& clip, int& y0, int& y1) const;
   // The span of row y within `clip` (inline: it runs once per splat row).
   inline SplatRowSpan span(int y, const PixelRect& clip) const;
-  // Brush-square coordinate step per pixel along a row.
-  float du_dx() const { return du_dx_; }
-  float dv_dx() const { return dv_dx_; }
+  // Brush-square coordinate (u, v) of pixel x of `row`. Computed from the pixel itself, not
+  // accumulated along the span, so a pixel samples the same alpha whichever tile or window
+  // clips the splat (border renders and any tile size give bitwise-equal pixels).
+  void uv(const SplatRowSpan& row, int x, float& u, float& v) const {
+    const float ox = float(x) - centre_column_;
+    u = row.u_centre + ox * du_dx_;
+    v = row.v_centre + ox * dv_dx_;
+  }
   // Brush alpha x splat alpha at brush-square coordinate (u, v).
   float alpha_at(float u, float v) const {
     const float fine = fine_.sample(u, v);
+    if (coarse_weight_ == 0.0f) return fine * splat_alpha_;  // the same for every pixel
     return (fine + coarse_weight_ * (coarse_.sample(u, v) - fine)) * splat_alpha_;
   }
   // Canvas texture alpha at pixel (x, y), 1 without a canvas texture.
@@ -100,6 +109,7 @@ class SplatSampler {
   bool visible_ = false;
   SplatBounds bounds_{};
   Vec2f center_;
+  float centre_column_ = 0;  // center_.x - 0.5: the offset of pixel x's centre is x minus it
   Level fine_, coarse_;
   float coarse_weight_ = 0;
   float du_dx_ = 0, dv_dx_ = 0, du_dy_ = 0, dv_dy_ = 0;
@@ -122,8 +132,9 @@ void rasterize_splat(const Splat& splat, const SplatShading& shading, const Pixe
   sampler.rows(clip, y0, y1);
   for (int y = y0; y < y1; ++y) {
     const SplatRowSpan row = sampler.span(y, clip);
-    float u = row.u, v = row.v;
-    for (int x = row.x0; x < row.x1; ++x, u += sampler.du_dx(), v += sampler.dv_dx()) {
+    for (int x = row.x0; x < row.x1; ++x) {
+      float u, v;
+      sampler.uv(row, x, u, v);
       float alpha = sampler.alpha_at(u, v);
       if (sampler.has_canvas() && alpha > 0.0f) alpha *= sampler.canvas_alpha(x, y);
       if (alpha > 0.0f) fragment(x, y, alpha);
@@ -175,11 +186,9 @@ inline SplatRowSpan SplatSampler::span(int y, const PixelRect& clip) const {
   row.x1 = std::min(clip.x1(), int(std::floor(center_.x + hi - 0.5f)) + 1);
   if (row.x0 >= row.x1) return row;
   // Float rounding may step a hair past the footprint at the span ends; the padding has room
-  // for another half texel of the finest level (see kBrushPadding), so clamping the start is
-  // enough.
-  const float ox0 = float(row.x0) + 0.5f - center_.x;
-  row.u = std::clamp(u_row + ox0 * du_dx_, -u_margin_, 1.0f + u_margin_);
-  row.v = std::clamp(v_row + ox0 * dv_dx_, -v_margin_, 1.0f + v_margin_);
+  // for another half texel of the finest level (see kBrushPadding).
+  row.u_centre = u_row;
+  row.v_centre = v_row;
   return row;
 }
 

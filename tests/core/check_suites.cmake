@@ -1,0 +1,15 @@
+cmake_minimum_required(VERSION 3.18)
+# Fails if impasto_tests holds a test suite that tests/core/CMakeLists.txt did not register
+# with ctest (a TEST written in a form the configure-time scan did not see).
+execute_process(COMMAND ${EXE} --gtest_list_tests OUTPUT_VARIABLE listing RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "impasto_tests --gtest_list_tests failed")
+endif()
+string(REPLACE "\n" ";" lines "${listing}")
+foreach(line ${lines})
+  if(line MATCHES "^([A-Za-z0-9_]+)\\.$")
+    if(NOT CMAKE_MATCH_1 IN_LIST SUITES)
+      message(FATAL_ERROR "test suite ${CMAKE_MATCH_1} is not registered with ctest; reconfigure")
+    endif()
+  endif()
+endforeach()
