@@ -144,7 +144,7 @@ void bind_stroke(py::module_& m) {
           color.mutable_at(i, 0) = s.color.x, color.mutable_at(i, 1) = s.color.y,
           color.mutable_at(i, 2) = s.color.z;
           radius.mutable_at(i) = s.radius, depth.mutable_at(i) = s.depth;
-          rotation.mutable_at(i) = s.rotation, alpha.mutable_at(i) = s.alpha;
+          rotation.mutable_at(i) = splat_rotation(s), alpha.mutable_at(i) = s.alpha;
           stroke.mutable_at(i) = s.stroke, brush.mutable_at(i) = s.brush;
         }
         py::dict out;

@@ -12,7 +12,7 @@ SplatBounds splat_bounds(const Splat& splat) {
   // of the smallest level (kSmallestLevel texels across at most).
   constexpr float kFootprintGrowth = 1.0f + 1.0f / float(kSmallestLevel);
   const float extent = splat.radius * kFootprintGrowth *
-                       (std::abs(std::cos(splat.rotation)) + std::abs(std::sin(splat.rotation)));
+                       (std::abs(splat.axis.x) + std::abs(splat.axis.y));
   // Pixel x is covered when its centre x + 0.5 lies within the extent.
   return {int(std::ceil(splat.center.x - extent - 0.5f)),
           int(std::ceil(splat.center.y - extent - 0.5f)),
@@ -87,7 +87,7 @@ SplatSampler::SplatSampler(const Splat& splat, const SplatShading& shading) {
   v_margin_ = 0.5f / coarse_.height;
   // Brush-square coordinates: the pixel offset from the centre, rotated by -rotation and
   // scaled by 1 / (2 r), plus 1/2, lies in [0, 1]^2 inside the square.
-  const float c = std::cos(splat.rotation), s = std::sin(splat.rotation);
+  const float c = splat.axis.x, s = splat.axis.y;
   const float inv_width = 1.0f / (2.0f * splat.radius);
   du_dx_ = c * inv_width;
   dv_dx_ = -s * inv_width;

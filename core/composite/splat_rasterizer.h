@@ -194,6 +194,6 @@ inline SplatRowSpan SplatSampler::span(int y, const PixelRect& clip) const {
 
 // The depth pass value where nothing was painted (Blender's convention).
 constexpr float kEmptyDepth = 1e10f;
-constexpr float kOpaqueTransmittance = 1e-4f;
+constexpr float kOpaqueTransmittance = 1.0f / 1024.0f;
 
 }  // namespace impasto

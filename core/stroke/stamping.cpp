@@ -94,7 +94,7 @@ Splat make_splat(const StrokeStyle& style, const Vec2& center, double radius, do
   s.center = Vec2f(center);
   s.radius = float(radius);
   s.depth = float(depth);
-  s.rotation = float(rotation);
+  s.axis = rotation_axis(rotation);
   s.alpha = float(std::clamp(alpha, 0.0, 1.0));
   s.color = style.color;
   s.stroke = style.stroke;

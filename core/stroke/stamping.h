@@ -9,6 +9,7 @@
 #include "stroke/canvas_texture.h"
 #include "stroke/strokes.h"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -19,7 +20,7 @@ struct Splat {
   Vec2f center;           // full-frame pixels
   float radius;           // pixels, half the splat width
   float depth;            // view-axis depth of the splat centre, scene units
-  float rotation;         // brush rotation in the image plane, radians counter-clockwise
+  Vec2f axis{1.0f, 0.0f}; // the brush's x axis on screen, (cos, sin) of its rotation
   float alpha;            // flow x pressure x jitter x end-point factor, in [0, 1]
   Vec3f color;            // linear RGB, not premultiplied
   int32_t stroke;         // index of the stroke in its Strokes
@@ -28,6 +29,12 @@ struct Splat {
 };
 
 using SplatList = FrameVector<Splat>;
+
+// The unit axis of a brush rotated by `radians` counter-clockwise, and back.
+inline Vec2f rotation_axis(double radians) {
+  return Vec2f(float(std::cos(radians)), float(std::sin(radians)));
+}
+inline float splat_rotation(const Splat& splat) { return std::atan2(splat.axis.y, splat.axis.x); }
 
 struct StampingSettings {
   bool canvas_texture = false;  // compute the per-stroke canvas texture mappings

@@ -119,7 +119,7 @@ inline bool same_splat(const Splat& a, const Splat& b) {
   return std::memcmp(&a.center, &b.center, sizeof a.center) == 0 &&
          std::memcmp(&a.radius, &b.radius, sizeof a.radius) == 0 &&
          std::memcmp(&a.depth, &b.depth, sizeof a.depth) == 0 &&
-         std::memcmp(&a.rotation, &b.rotation, sizeof a.rotation) == 0 &&
+         std::memcmp(&a.axis, &b.axis, sizeof a.axis) == 0 &&
          std::memcmp(&a.alpha, &b.alpha, sizeof a.alpha) == 0 &&
          std::memcmp(&a.color, &b.color, sizeof a.color) == 0 && a.stroke == b.stroke &&
          a.stroke_number == b.stroke_number && a.brush == b.brush;

@@ -80,7 +80,7 @@ SplatList random_splats(std::mt19937& rng, int count, const PixelRect& area, int
     s.center = Vec2f(area.x0 - 10 + (area.width + 20) * u(rng), area.y0 - 10 + (area.height + 20) * u(rng));
     s.radius = 0.3f + 15.0f * u(rng) * u(rng);
     s.depth = 1.0f + 9.0f * u(rng);
-    s.rotation = float(M_PI) * (2.0f * u(rng) - 1.0f);
+    s.axis = rotation_axis(float(M_PI) * (2.0f * u(rng) - 1.0f));
     s.alpha = 0.1f + 0.9f * u(rng);
     s.color = Vec3f(u(rng), u(rng), u(rng));
     s.stroke = i;
@@ -254,7 +254,7 @@ TEST(SplatRasterizer, RotationRotatesFootprintCounterClockwise) {
     s.center = Vec2f(40.0f, 40.0f);
     s.radius = 20.0f;
     s.alpha = 1.0f;
-    s.rotation = float(angle);
+    s.axis = rotation_axis(float(angle));
     Vec2 weighted(0.0);
     double total = 0.0;
     rasterize_splat(s, shading, PixelRect{0, 0, 80, 80}, [&](int x, int y, float a) {
@@ -285,7 +285,7 @@ TEST(SplatRasterizer, LargeSplatSamplesBrushAtPixelCentres) {
     s.brush = trial % 3;
     s.center = Vec2f(60.0f + u01(rng), 60.0f + u01(rng));
     s.radius = 25.0f + 10.0f * u01(rng);
-    s.rotation = float(M_PI) * (2.0f * u01(rng) - 1.0f);
+    s.axis = rotation_axis(float(M_PI) * (2.0f * u01(rng) - 1.0f));
     s.alpha = 0.5f + 0.5f * u01(rng);
     const Brush& brush = brushes[size_t(s.brush)];
     ASSERT_EQ(brush.level_of_detail(2.0f * s.radius), 0.0f);
@@ -297,7 +297,7 @@ TEST(SplatRasterizer, LargeSplatSamplesBrushAtPixelCentres) {
     for (int y = 0; y < 120; ++y)
       for (int x = 0; x < 120; ++x) {
         const double dx = x + 0.5 - s.center.x, dy = y + 0.5 - s.center.y;
-        const double c = std::cos(double(s.rotation)), sn = std::sin(double(s.rotation));
+        const double c = double(s.axis.x), sn = double(s.axis.y);
         const double u = (c * dx + sn * dy) / (2.0 * s.radius) + 0.5;
         const double v = (-sn * dx + c * dy) / (2.0 * s.radius) + 0.5;
         if (u < margin_u || u > 1.0 - margin_u || v < margin_v || v > 1.0 - margin_v) continue;
@@ -327,7 +327,7 @@ TEST(SplatRasterizer, SplatAlphaMassMatchesBrushAtEverySize) {
       s.brush = b;
       s.center = Vec2f(50.0f + u01(rng), 50.0f + u01(rng));
       s.radius = radius;
-      s.rotation = 0.3f;
+      s.axis = rotation_axis(0.3f);
       s.alpha = 1.0f;
       double mass = 0.0;
       rasterize_splat(s, shading, PixelRect{0, 0, 100, 100},
@@ -348,7 +348,7 @@ TEST(SplatRasterizer, FragmentsStayInsideBoundsAndClip) {
   huge.center = Vec2f(-150.0f, 30.0f);
   huge.radius = 400.0f;
   huge.alpha = 1.0f;
-  huge.rotation = 0.3f;
+  huge.axis = rotation_axis(0.3f);
   splats.push_back(huge);
   Splat tiny = huge;
   tiny.center = Vec2f(10.2f, 10.7f);

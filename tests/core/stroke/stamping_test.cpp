@@ -305,7 +305,7 @@ TEST(Stamping, ZeroLengthStrokeHasOneSplatsAlpha) {
   double total = 0.0;
   for (const Splat& s : splats) {
     ASSERT_TRUE(std::isfinite(s.center.x) && std::isfinite(s.center.y) && std::isfinite(s.radius) &&
-                std::isfinite(s.rotation) && std::isfinite(s.alpha));
+                std::isfinite(splat_rotation(s)) && std::isfinite(s.alpha));
     EXPECT_EQ(s.center, Vec2f(camera.project(Vec3(p)).pixel));
     total += s.alpha;
   }
@@ -419,7 +419,7 @@ TEST(Stamping, JitterIsDeterministicPerSeedAndBounded) {
   int rotation_differs = 0, width_differs = 0, flow_differs = 0;
   for (size_t j = 0; j < first.size(); ++j) {
     EXPECT_LT(glm::length(Vec2(first[j].center) - Vec2(other[j].center)), 1e-4);
-    rotation_differs += std::abs(first[j].rotation - other[j].rotation) > 1e-3f;
+    rotation_differs += std::abs(splat_rotation(first[j]) - splat_rotation(other[j])) > 1e-3f;
     width_differs += std::abs(first[j].radius - other[j].radius) > 1e-3f;
     flow_differs += std::abs(first[j].alpha - other[j].alpha) > 1e-4f;
   }
@@ -448,11 +448,11 @@ TEST(Stamping, JitterRotationAndWidthStayWithinAmplitude) {
   const double radius = 0.05 * camera.pixels_per_unit(5.0);
   double min_rotation = 1.0, max_rotation = -1.0;
   for (const Splat& s : splats) {
-    EXPECT_LE(std::abs(s.rotation), 0.5f + 1e-5f);
+    EXPECT_LE(std::abs(splat_rotation(s)), 0.5f + 1e-5f);
     EXPECT_GE(s.radius, 0.75 * radius - 1e-4);
     EXPECT_LE(s.radius, 1.25 * radius + 1e-4);
-    min_rotation = std::min(min_rotation, double(s.rotation));
-    max_rotation = std::max(max_rotation, double(s.rotation));
+    min_rotation = std::min(min_rotation, double(splat_rotation(s)));
+    max_rotation = std::max(max_rotation, double(splat_rotation(s)));
   }
   EXPECT_GT(max_rotation - min_rotation, 0.5);  // it does jitter
 }
@@ -481,7 +481,7 @@ TEST(Stamping, StrokesBehindTheCameraGiveFiniteSplatsInFrontOfNearPlane) {
   for (const Splat& s : splats) {
     ASSERT_TRUE(std::isfinite(s.center.x) && std::isfinite(s.center.y)) << "stroke " << s.stroke;
     ASSERT_TRUE(std::isfinite(s.radius) && std::isfinite(s.depth) && std::isfinite(s.alpha) &&
-                std::isfinite(s.rotation))
+                std::isfinite(splat_rotation(s)))
         << "stroke " << s.stroke;
     EXPECT_GE(s.depth, 0.5f) << "stroke " << s.stroke;
     EXPECT_GE(s.radius, 0.0f);
