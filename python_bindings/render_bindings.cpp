@@ -43,6 +43,25 @@ void bind_render(py::module_& m) {
       .def("render_tiles", &FrameRenderer::render_tiles, py::arg("first"), py::arg("count"),
            py::call_guard<py::gil_scoped_release>())
       .def(
+          "render",
+          [](FrameRenderer& renderer, std::optional<py::function> progress,
+             double progress_interval_s) {
+            std::function<bool(int, int)> report;
+            if (progress) {
+              // Called on this thread while the tiles render; Python needs the GIL back.
+              report = [&progress](int done, int total) {
+                py::gil_scoped_acquire acquire;
+                return (*progress)(done, total).cast<bool>();
+              };
+            }
+            py::gil_scoped_release release;
+            return renderer.render(report, progress_interval_s);
+          },
+          py::arg("progress") = py::none(), py::arg("progress_interval_s") = 0.1,
+          "prepare() and every tile. progress(tiles_done, tile_count) -> bool is called on "
+          "this thread every progress_interval_s seconds and at the end; False cancels. "
+          "Returns False if cancelled.")
+      .def(
           "combined",
           [](const FrameRenderer& r) {
             const ImageRGBA& img = r.combined();

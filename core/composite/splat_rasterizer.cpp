@@ -110,13 +110,10 @@ void SplatSampler::rows(const PixelRect& clip, int& y0, int& y1) const {
   if (std::max(bounds_.x0, clip.x0) >= std::min(bounds_.x1, clip.x1())) y1 = y0;
 }
 
-float SplatSampler::canvas_alpha(int x, int y) const {
-  return canvas_ ? canvas_->alpha(*mapping_, Vec2(x + 0.5, y + 0.5)) : 1.0f;
-}
-
 namespace {
 // One bit per pixel of a tile, set once the pixel is opaque (transmittance below
-// kOpaqueTransmittance), so that splat rows over opaque pixels are skipped a word at a time.
+// kOpaqueTransmittance). Splat rows visit only the open pixels, found a 64-bit word at a time,
+// so fragments behind opaque paint cost nothing, not even a test.
 class OpaqueMask {
  public:
   OpaqueMask(int width, int height)
@@ -124,16 +121,25 @@ class OpaqueMask {
 
   void set(int x, int y) { bits_[word(x, y)] |= uint64_t(1) << (x & 63); }
 
-  // True if every pixel of [x0, x1) in row y is opaque (x relative to the tile).
-  bool all_set(int y, int x0, int x1) const {
+  // Calls visit(x) for every open pixel x of [x0, x1) in row y, in increasing x (x relative
+  // to the tile). Bits set during the walk do not affect it.
+  template <typename Visit>
+  void for_each_open(int y, int x0, int x1, Visit&& visit) const {
     for (int x = x0; x < x1;) {
-      const int end = std::min(x1, (x & ~63) + 64);
+      const int word_start = x & ~63, end = std::min(x1, word_start + 64);
       const int count = end - x;
       const uint64_t wanted = (count == 64 ? ~uint64_t(0) : ((uint64_t(1) << count) - 1)) << (x & 63);
-      if ((bits_[word(x, y)] & wanted) != wanted) return false;
+      for (uint64_t open = ~bits_[word(x, y)] & wanted; open != 0; open &= open - 1)
+        visit(word_start + __builtin_ctzll(open));
       x = end;
     }
-    return true;
+  }
+
+  // True if every pixel of [x0, x1) in row y is opaque.
+  bool all_set(int y, int x0, int x1) const {
+    bool any_open = false;
+    for_each_open(y, x0, x1, [&](int) { any_open = true; });
+    return !any_open;
   }
 
  private:
@@ -174,7 +180,10 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
     const int bx0 = std::max(bounds.x0, tile.x0), bx1 = std::min(bounds.x1, tile.x1());
     const int by0 = std::max(bounds.y0, tile.y0), by1 = std::min(bounds.y1, tile.y1());
     if (bx0 >= bx1 || by0 >= by1 || covers_only_opaque(by0, by1, bx0, bx1)) continue;
-    const SplatSampler sampler(splat, shading);
+    // A copy whose address never escapes (the constructor is out of line), so its fields stay
+    // in registers across the stores into `accumulated`.
+    const SplatSampler constructed(splat, shading);
+    const SplatSampler sampler = constructed;
     if (!sampler.visible()) continue;
     const Vec3f color = splat.color;
     // Front to back: C += T alpha c, T *= 1 - alpha (the over operator of §2.2.1).
@@ -194,17 +203,16 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
     sampler.rows(tile, y0, y1);
     for (int y = y0; y < y1; ++y) {
       const SplatRowSpan span = sampler.span(y, tile);
-      if (span.empty() || opaque.all_set(y - tile.y0, span.x0 - tile.x0, span.x1 - tile.x0)) continue;
-      const size_t row_start = size_t(y - tile.y0) * size_t(tile.width) - size_t(tile.x0);
-      for (int x = span.x0; x < span.x1; ++x) {
-        const size_t i = row_start + size_t(x);
-        if (accumulated[i].w < kOpaqueTransmittance) continue;
+      if (span.empty()) continue;
+      const size_t row_start = size_t(y - tile.y0) * size_t(tile.width);
+      opaque.for_each_open(y - tile.y0, span.x0 - tile.x0, span.x1 - tile.x0, [&](int tile_x) {
+        const int x = tile.x0 + tile_x;
         float u, v;
         sampler.uv(span, x, u, v);
         float alpha = sampler.alpha_at(u, v);
         if (sampler.has_canvas()) alpha *= sampler.canvas_alpha(x, y);
-        composite_fragment(i, x, y, alpha);
-      }
+        composite_fragment(row_start + size_t(tile_x), x, y, alpha);
+      });
     }
   }
 

@@ -80,7 +80,9 @@ class SplatSampler {
     return (fine + coarse_weight_ * (coarse_.sample(u, v) - fine)) * splat_alpha_;
   }
   // Canvas texture alpha at pixel (x, y), 1 without a canvas texture.
-  float canvas_alpha(int x, int y) const;
+  float canvas_alpha(int x, int y) const {
+    return canvas_ ? canvas_->alpha(*mapping_, Vec2(x + 0.5, y + 0.5)) : 1.0f;
+  }
   bool has_canvas() const { return canvas_ != nullptr; }
   bool visible() const { return visible_; }
 
@@ -126,7 +128,10 @@ class SplatSampler {
 template <typename FragmentFn>
 void rasterize_splat(const Splat& splat, const SplatShading& shading, const PixelRect& clip,
                      FragmentFn&& fragment) {
-  const SplatSampler sampler(splat, shading);
+  // A copy whose address never leaves this function, so that the compiler keeps its fields
+  // in registers across the fragment callback's stores.
+  const SplatSampler constructed(splat, shading);
+  const SplatSampler sampler = constructed;
   if (!sampler.visible()) return;
   int y0, y1;
   sampler.rows(clip, y0, y1);

@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <thread>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <future>
 
 namespace impasto {
 
@@ -69,29 +72,74 @@ void FrameRenderer::render_tiles(int first, int count) {
   if (!prepared_) throw std::logic_error("FrameRenderer::prepare() must run before tiles");
   if (first < 0 || count < 0 || first + count > tile_count())
     throw std::out_of_range("tile range outside the frame's tiles");
+  const SplatShading shading = tile_shading();
+  parallel_for_tiles(first, count, [&](int index) { render_tile(index, shading); });
+}
+
+SplatShading FrameRenderer::tile_shading() const {
   SplatShading shading;
   shading.brushes = &brushes_;
   if (canvas_texture_) {
     shading.canvas = &*canvas_texture_;
     shading.canvas_mapping = &stamped_.canvas_mapping;
   }
-  parallel_for_tiles(first, count, [&](int index) {
-    composite_tile_front_to_back(stamped_.splats, tile_bins_.begin(index), tile_bins_.end(index), shading,
-                                 grid_.tile(index), grid_.window(), settings_.background, color_,
-                                 depth_);
-  });
+  return shading;
 }
 
-bool FrameRenderer::render(const std::function<bool(int, int)>& progress) {
+void FrameRenderer::render_tile(int index, const SplatShading& shading) {
+  composite_tile_front_to_back(stamped_.splats, tile_bins_.begin(index), tile_bins_.end(index),
+                               shading, grid_.tile(index), grid_.window(), settings_.background,
+                               color_, depth_);
+}
+
+bool FrameRenderer::render(const std::function<bool(int, int)>& progress,
+                           double progress_interval_s) {
   prepare();
   const int total = tile_count();
-  // Batches of a few tiles per thread keep progress fine-grained and cancellation prompt.
-  const int batch = std::max(1, 4 * int(std::thread::hardware_concurrency()));
-  for (int first = 0; first < total; first += batch) {
-    render_tiles(first, std::min(batch, total - first));
-    if (progress && !progress(std::min(first + batch, total), total)) return false;
+  if (!progress) {
+    render_tiles(0, total);
+    return true;
   }
-  return true;
+  // A first report before any tile starts, so a cancel that is already pending stops all.
+  if (!progress(0, total)) return false;
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false};
+  // The tiles run on a helper thread that hands them to TBB; this thread only waits, reports
+  // progress and forwards cancellation.
+  std::exception_ptr tile_error;
+  std::future<void> tiles = std::async(std::launch::async, [&] {
+    try {
+      SplatShading shading = tile_shading();
+      parallel_for_tiles(0, total, [&](int index) {
+        if (cancelled.load(std::memory_order_relaxed)) return;
+        render_tile(index, shading);
+        done.fetch_add(1, std::memory_order_relaxed);
+      });
+    } catch (...) {
+      tile_error = std::current_exception();
+    }
+  });
+  const auto interval = std::chrono::duration<double>(std::max(progress_interval_s, 1e-3));
+  std::exception_ptr progress_error;
+  int reported = 0;
+  // Reports only when more tiles are done than last time.
+  const auto report = [&] {
+    const int now = done.load();
+    if (now == reported || cancelled) return;
+    reported = now;
+    try {
+      if (!progress(now, total)) cancelled = true;
+    } catch (...) {
+      progress_error = std::current_exception();
+      cancelled = true;
+    }
+  };
+  while (tiles.wait_for(interval) != std::future_status::ready) report();
+  tiles.get();
+  if (tile_error) std::rethrow_exception(tile_error);
+  if (progress_error) std::rethrow_exception(progress_error);
+  report();
+  return !cancelled;
 }
 
 }  // namespace impasto

@@ -1,7 +1,7 @@
 #pragma once
 // One frame of a painting: stamping, ordering, binning, then tiles composited in parallel.
-// The work is split so that a caller can render tiles in batches and report progress or
-// cancel between them (Blender's update_progress / test_break), on its own thread.
+// render() keeps the calling thread free to report progress and to cancel (Blender's
+// update_progress / test_break must run on the render thread) while TBB renders the tiles.
 #include "base/camera.h"
 #include "base/image.h"
 #include "base/tiles.h"
@@ -47,9 +47,14 @@ class FrameRenderer {
   int tile_count() const { return grid_.tile_count(); }
   // Renders tiles [first, first + count) in parallel. Requires prepare().
   void render_tiles(int first, int count);
-  // prepare() and every tile; `progress(tiles_done, tile_count)` is called on this thread
-  // after each batch and returns false to cancel. Returns false if cancelled.
-  bool render(const std::function<bool(int, int)>& progress = {});
+  // prepare() and every tile, all tiles in one parallel loop on TBB's threads. Meanwhile
+  // `progress(tiles_done, tile_count)` is called on the calling thread: once before any tile
+  // starts, then every `progress_interval_s` seconds when more tiles are done, and at the end
+  // (tiles_done strictly increases after the first call). Returning false cancels: tiles not
+  // yet started are skipped. Returns false if cancelled. An exception thrown by `progress`
+  // cancels the render and is rethrown once the started tiles are done.
+  bool render(const std::function<bool(int, int)>& progress = {},
+              double progress_interval_s = 0.1);
 
   const ImageRGBA& combined() const { return color_; }  // window-sized, premultiplied
   const ImageFloat& depth() const { return depth_; }    // window-sized, kEmptyDepth if empty
@@ -59,6 +64,9 @@ class FrameRenderer {
   const StampedStrokes& stamped() const { return stamped_; }
 
  private:
+  SplatShading tile_shading() const;
+  void render_tile(int index, const SplatShading& shading);
+
   Camera camera_;
   Strokes strokes_;
   std::vector<Brush> brushes_;

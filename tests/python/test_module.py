@@ -295,3 +295,34 @@ def test_render_tiles_releases_the_gil():
     # With the GIL held for the whole call the worker could count only in the slices around it
     # (a few thousand here, where a GIL-free half-second render lets it count millions).
     assert during > 100000
+
+
+def test_render_reports_progress_on_the_calling_thread_and_cancels():
+    caller = threading.get_ident()
+    reports = []
+
+    def progress(done, total):
+        reports.append((done, total, threading.get_ident()))
+        return True
+
+    renderer = _impasto.FrameRenderer(camera_at(), small_painting(), [_impasto.Brush.soft_round()])
+    assert renderer.render(progress, 0.001) is True
+    assert reports[0][0] == 0 and reports[-1][0] == reports[-1][1] == renderer.tile_count
+    assert all(thread == caller for _, _, thread in reports)
+    assert [done for done, _, _ in reports] == sorted({done for done, _, _ in reports})
+    full = renderer.combined()
+
+    cancelled = _impasto.FrameRenderer(camera_at(), small_painting(),
+                                       [_impasto.Brush.soft_round()])
+    assert cancelled.render(lambda done, total: False) is False
+    assert full[..., 3].max() > 0.5 and cancelled.combined()[..., 3].max() == 0.0
+
+
+def test_render_propagates_an_exception_from_progress():
+    renderer = _impasto.FrameRenderer(camera_at(), small_painting(), [_impasto.Brush.soft_round()])
+
+    def progress(done, total):
+        raise KeyError("from progress")
+
+    with pytest.raises(KeyError, match="from progress"):
+        renderer.render(progress)

@@ -1,8 +1,9 @@
 """Final renders of stroke layers through `_impasto.FrameRenderer`.
 
-One frame: camera and strokes from the depsgraph, stamping and binning (`prepare`), tiles
-rendered in batches with progress, stats and Esc checked between batches, then the Combined
-and Depth passes of the render window (the border when one is set).
+One frame: camera and strokes from the depsgraph, then `FrameRenderer.render`: stamping and
+binning, and all tiles in one parallel loop while this (Blender's render) thread reports
+progress and stats and checks Esc every PROGRESS_INTERVAL_S; then the Combined and Depth
+passes of the render window (the border when one is set).
 """
 import time
 
@@ -14,8 +15,8 @@ from ..export import camera as camera_export
 from ..export import brushes as brush_export
 from ..export import strokes as stroke_export
 
-# Tiles rendered between two checks for Esc / progress updates.
-TILES_PER_BATCH = 4
+# Seconds between two progress reports and checks for Esc during the tiles.
+PROGRESS_INTERVAL_S = 0.05
 # Depth where nothing is painted (the core's value, also Blender's empty Z).
 EMPTY_DEPTH = 1e10
 
@@ -82,20 +83,24 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
                 tile_size=settings.tile_size, background=background),
             window=(x0, y0, width, height))
         self.update_stats("", f"impasto: stamping {gathered.stroke_count} strokes")
-        renderer.prepare()
-        tile_count = renderer.tile_count
         started = time.monotonic()
-        for first in range(0, tile_count, TILES_PER_BATCH):
-            if self.test_break():
-                return
-            count = min(TILES_PER_BATCH, tile_count - first)
+
+        def progress(tiles_done, tile_count):
             self.update_stats("", f"impasto: {renderer.stroke_count} strokes / "
-                                  f"{renderer.splat_count} splats / tile {first + count} of "
+                                  f"{renderer.splat_count} splats / tile {tiles_done} of "
                                   f"{tile_count}")
-            renderer.render_tiles(first, count)
-            self.update_progress((first + count) / tile_count)
+            self.update_progress(tiles_done / tile_count)
+            return not self.test_break()
+
+        if not renderer.render(progress, PROGRESS_INTERVAL_S):
+            # Esc: show the tiles finished so far, as Blender's own engines do.
+            self.update_stats("", "impasto: render cancelled")
+            self._write_result(scene, width, height, np.asarray(renderer.combined()),
+                               np.asarray(renderer.depth()))
+            return
         self.update_stats("", f"impasto: {renderer.stroke_count} strokes / {renderer.splat_count}"
-                              f" splats / {tile_count} tiles in {time.monotonic() - started:.2f} s")
+                              f" splats / {renderer.tile_count} tiles in "
+                              f"{time.monotonic() - started:.2f} s")
         self._write_result(scene, width, height, np.asarray(renderer.combined()),
                            np.asarray(renderer.depth()))
 

@@ -251,9 +251,9 @@ TEST(FrameRenderer, ProgressReportsAndCancelStopsEarly) {
     return false;
   }));
   EXPECT_EQ(calls, 1);
-  ASSERT_LT(done_at_cancel, cancelled.tile_count());
-  // Tiles after the first batch were not rendered: still background, where the full render
-  // has paint.
+  // The first report comes before any tile starts: cancelling there leaves every tile
+  // unrendered (background, where the full render has paint).
+  ASSERT_EQ(done_at_cancel, 0);
   int untouched = 0;
   for (int t = done_at_cancel; t < cancelled.tile_count(); ++t) {
     const PixelRect tile = TileGrid(cancelled.window(), 8).tile(t);
@@ -265,6 +265,13 @@ TEST(FrameRenderer, ProgressReportsAndCancelStopsEarly) {
     }
   }
   EXPECT_GT(untouched, 0);
+}
+
+TEST(FrameRenderer, ProgressExceptionCancelsAndPropagates) {
+  FrameRenderer renderer(painting_camera(), painting(), two_brushes(), std::nullopt,
+                         settings_with_tile(8));
+  EXPECT_THROW(renderer.render([](int, int) -> bool { throw std::runtime_error("stop"); }),
+               std::runtime_error);
 }
 
 TEST(FrameRenderer, ConstantCanvasTextureScalesAlpha) {
