@@ -7,19 +7,6 @@
 
 namespace impasto {
 
-SplatBounds splat_bounds(const Splat& splat) {
-  // Half-extent of the rotated square of side 2r, r (|cos| + |sin|), grown by half a texel
-  // of the smallest level (kSmallestLevel texels across at most).
-  constexpr float kFootprintGrowth = 1.0f + 1.0f / float(kSmallestLevel);
-  const float extent = splat.radius * kFootprintGrowth *
-                       (std::abs(splat.axis.x) + std::abs(splat.axis.y));
-  // Pixel x is covered when its centre x + 0.5 lies within the extent.
-  return {int(std::ceil(splat.center.x - extent - 0.5f)),
-          int(std::ceil(splat.center.y - extent - 0.5f)),
-          int(std::floor(splat.center.x + extent - 0.5f)) + 1,
-          int(std::floor(splat.center.y + extent - 0.5f)) + 1};
-}
-
 TileBins bin_splats_to_tiles(const SplatList& splats, const FrameVector<uint32_t>& order,
                              const TileGrid& grid) {
   // The tile range of every splat (in parallel), then two passes in order: count per tile,

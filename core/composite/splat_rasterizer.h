@@ -20,7 +20,7 @@ namespace impasto {
 struct SplatBounds {
   int x0, y0, x1, y1;
 };
-SplatBounds splat_bounds(const Splat& splat);
+inline SplatBounds splat_bounds(const Splat& splat);
 
 // For each tile, the splats that touch it: tile t's are splats[first[t] .. first[t + 1]),
 // in compositing order (compressed rows, one allocation for the whole frame).
@@ -162,6 +162,17 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
                                   ImageRGBA& color, ImageFloat& depth);
 
 namespace detail {
+// floor and ceil of a float as int, without the libm call that x86-64 without SSE4.1 makes
+// (|x| < 2^31 assumed: pixel coordinates).
+inline int floor_to_int(float x) {
+  const int i = int(x);
+  return i - (float(i) > x);
+}
+inline int ceil_to_int(float x) {
+  const int i = int(x);
+  return i + (float(i) < x);
+}
+
 // Narrows [lo, hi] to the offsets x where a + slope * x lies in [min_value, max_value];
 // inverse_slope = 1 / slope, or 0 for a zero slope.
 inline void clip_linear_range(float a, float inverse_slope, float min_value, float max_value,
@@ -176,6 +187,19 @@ inline void clip_linear_range(float a, float inverse_slope, float min_value, flo
 }
 }  // namespace detail
 
+inline SplatBounds splat_bounds(const Splat& splat) {
+  // Half-extent of the rotated square of side 2r, r (|cos| + |sin|), grown by half a texel
+  // of the smallest level (kSmallestLevel texels across at most).
+  constexpr float kFootprintGrowth = 1.0f + 1.0f / float(kSmallestLevel);
+  const float extent =
+      splat.radius * kFootprintGrowth * (std::abs(splat.axis.x) + std::abs(splat.axis.y));
+  // Pixel x is covered when its centre x + 0.5 lies within the extent.
+  return {detail::ceil_to_int(splat.center.x - extent - 0.5f),
+          detail::ceil_to_int(splat.center.y - extent - 0.5f),
+          detail::floor_to_int(splat.center.x + extent - 0.5f) + 1,
+          detail::floor_to_int(splat.center.y + extent - 0.5f) + 1};
+}
+
 inline SplatRowSpan SplatSampler::span(int y, const PixelRect& clip) const {
   SplatRowSpan row;
   const float oy = float(y) + 0.5f - center_.y;
@@ -187,8 +211,8 @@ inline SplatRowSpan SplatSampler::span(int y, const PixelRect& clip) const {
   detail::clip_linear_range(u_row, dx_du_, -u_margin_, 1.0f + u_margin_, lo, hi);
   detail::clip_linear_range(v_row, dx_dv_, -v_margin_, 1.0f + v_margin_, lo, hi);
   if (lo > hi) return row;
-  row.x0 = std::max(clip.x0, int(std::ceil(center_.x + lo - 0.5f)));
-  row.x1 = std::min(clip.x1(), int(std::floor(center_.x + hi - 0.5f)) + 1);
+  row.x0 = std::max(clip.x0, detail::ceil_to_int(center_.x + lo - 0.5f));
+  row.x1 = std::min(clip.x1(), detail::floor_to_int(center_.x + hi - 0.5f) + 1);
   if (row.x0 >= row.x1) return row;
   // Float rounding may step a hair past the footprint at the span ends; the padding has room
   // for another half texel of the finest level (see kBrushPadding).
