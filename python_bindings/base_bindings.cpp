@@ -16,6 +16,19 @@ Mat4 to_mat4(const Array<double>& m, const char* name) {
     for (int c = 0; c < 4; ++c) out[c][r] = m.at(r, c);
   return out;
 }
+// Applies fn (Vec3 -> Vec3) to every row of an (N,3) array.
+template <typename Fn>
+Array<double> map_points(const Array<double>& points, Fn&& fn) {
+  const size_t n = rows_of(points, 3, "points");
+  Array<double> out({n, size_t(3)});
+  const double* p = points.data();
+  double* o = out.mutable_data();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3 v = fn(Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
+    o[3 * i] = v.x, o[3 * i + 1] = v.y, o[3 * i + 2] = v.z;
+  }
+  return out;
+}
 }  // namespace
 
 void bind_base(py::module_& m) {
@@ -64,29 +77,16 @@ void bind_base(py::module_& m) {
       .def(
           "project",
           [](const Camera& camera, const Array<double>& points) {
-            const size_t n = rows_of(points, 3, "points");
-            Array<double> out({n, size_t(3)});
-            const double* p = points.data();
-            double* o = out.mutable_data();
-            for (size_t i = 0; i < n; ++i) {
-              const ScreenPoint s = camera.project(Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
-              o[3 * i] = s.pixel.x, o[3 * i + 1] = s.pixel.y, o[3 * i + 2] = s.depth;
-            }
-            return out;
+            return map_points(points, [&](const Vec3& p) {
+              const ScreenPoint s = camera.project(p);
+              return Vec3(s.pixel, s.depth);
+            });
           },
           py::arg("points"), "(N,3) world points -> (N,3) pixel x, pixel y, depth.")
       .def(
           "world_to_camera_view",
           [](const Camera& camera, const Array<double>& points) {
-            const size_t n = rows_of(points, 3, "points");
-            Array<double> out({n, size_t(3)});
-            const double* p = points.data();
-            double* o = out.mutable_data();
-            for (size_t i = 0; i < n; ++i) {
-              const Vec3 v = camera.world_to_camera_view(Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
-              o[3 * i] = v.x, o[3 * i + 1] = v.y, o[3 * i + 2] = v.z;
-            }
-            return out;
+            return map_points(points, [&](const Vec3& p) { return camera.world_to_camera_view(p); });
           },
           py::arg("points"), "As bpy_extras.object_utils.world_to_camera_view, for (N,3) points.")
       .def(
