@@ -13,7 +13,6 @@ namespace {
 
 // A stroke point as seen from the camera.
 struct ViewPoint {
-  Vec3 world;
   Vec2 screen;
   double depth;
   double radius_px;  // projected world radius, pressure already applied to the width
@@ -39,7 +38,7 @@ double flow_factor(const StrokeStyle& style, double pressure) {
 ViewPoint view_point(const Camera& camera, const StrokeStyle& style, const Vec3& world,
                      double world_radius, double pressure) {
   const ScreenPoint s = camera.project(world);
-  return {world, s.pixel, s.depth,
+  return {s.pixel, s.depth,
           world_radius * camera.pixels_per_unit(s.depth) * width_factor(style, pressure),
           pressure};
 }
