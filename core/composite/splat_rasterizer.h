@@ -51,8 +51,9 @@ struct SplatRowSpan {
 };
 
 // Walks one splat row by row. For each row it yields the span of pixels whose centres lie
-// inside both the brush square and the brush's support disc, and the brush-square coordinate
-// (u, v) in [0, 1]^2 at the span's first pixel; alpha_at() then samples the brush with
+// inside both the brush square (grown by the filter's footprint) and the brush's support
+// disc; uv() gives a pixel's brush-square coordinate (u, v), [0, 1]^2 over the square, and
+// alpha_at() samples the brush there with
 // trilinear filtering (bilinear in the two mip levels around the splat's level of detail),
 // blending the two levels only over the last quarter of each level's range, where the next
 // one takes over: the alpha stays continuous in splat size, and three splats in four pay for
