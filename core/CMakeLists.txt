@@ -9,6 +9,8 @@ add_library(impasto_core
   stroke/stamping.cpp
   composite/splat_rasterizer.cpp
   composite/depth_offset.cpp
+  composite/mixed_order.cpp
+  composite/a_buffer.cpp
   render/frame_renderer.cpp
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -10,18 +10,31 @@ namespace impasto::bindings {
 
 void bind_render(py::module_& m) {
   py::class_<RenderSettings>(m, "RenderSettings", "How a frame is composited.")
-      .def(py::init([](const std::string& method, double depth_offset_per_stroke, int tile_size,
-                       std::array<float, 4> background) {
+      .def(py::init([](const std::string& method, double depth_offset_per_stroke,
+                       double paint_order_window, double smoothing, size_t fragment_memory_budget,
+                       int tile_size, std::array<float, 4> background) {
              RenderSettings s;
              s.method = parse_composite_method(method);
              s.depth_offset_per_stroke = depth_offset_per_stroke;
+             s.paint_order_window = paint_order_window;
+             s.smoothing = smoothing;
+             s.fragment_memory_budget = fragment_memory_budget;
              s.tile_size = tile_size;
              s.background = Vec4f(background[0], background[1], background[2], background[3]);
              return s;
            }),
            py::arg("method") = "DEPTH_OFFSET", py::arg("depth_offset_per_stroke") = 1e-5,
-           py::arg("tile_size") = 64, py::arg("background") = std::array<float, 4>{0, 0, 0, 0})
+           py::arg("paint_order_window") = RenderSettings{}.paint_order_window,
+           py::arg("smoothing") = RenderSettings{}.smoothing,
+           py::arg("fragment_memory_budget") = RenderSettings{}.fragment_memory_budget,
+           py::arg("tile_size") = 64, py::arg("background") = std::array<float, 4>{0, 0, 0, 0},
+           "method: 'DEPTH_OFFSET', 'MIXED_ORDER' or 'DEPTH_ONLY'; paint_order_window: d of "
+           "mixed-order compositing (scene units, > 0); smoothing: gamma in (0, 1]; "
+           "fragment_memory_budget: bytes of tile A-buffers across all threads.")
       .def_readwrite("depth_offset_per_stroke", &RenderSettings::depth_offset_per_stroke)
+      .def_readwrite("paint_order_window", &RenderSettings::paint_order_window)
+      .def_readwrite("smoothing", &RenderSettings::smoothing)
+      .def_readwrite("fragment_memory_budget", &RenderSettings::fragment_memory_budget)
       .def_readwrite("tile_size", &RenderSettings::tile_size);
 
   py::class_<FrameRenderer>(m, "FrameRenderer", "One frame of a painting, rendered in tiles.")

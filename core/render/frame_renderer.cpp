@@ -1,6 +1,11 @@
 #include "render/frame_renderer.h"
 
+#include "composite/a_buffer.h"
 #include "composite/depth_offset.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -13,10 +18,37 @@ namespace impasto {
 
 CompositeMethod parse_composite_method(const std::string& name) {
   if (name == "DEPTH_OFFSET") return CompositeMethod::DepthOffset;
-  throw std::invalid_argument("unknown compositing method '" + name + "' (expected DEPTH_OFFSET)");
+  if (name == "MIXED_ORDER") return CompositeMethod::MixedOrder;
+  if (name == "DEPTH_ONLY") return CompositeMethod::DepthOnly;
+  throw std::invalid_argument("unknown compositing method '" + name +
+                              "' (expected DEPTH_OFFSET, MIXED_ORDER or DEPTH_ONLY)");
 }
 
+struct TileABufferWorkspaces {
+  tbb::enumerable_thread_specific<TileABufferWorkspace> per_thread;
+};
+
 namespace {
+MixedOrderSettings mixed_order_settings(const RenderSettings& settings) {
+  MixedOrderSettings s;
+  s.paint_order_window = settings.paint_order_window;
+  s.smoothing = settings.smoothing;
+  // The early-out at the transmittance where the front-to-back compositor stops.
+  s.opaque_transmittance = kOpaqueTransmittance;
+  return s;
+}
+
+// Splat indices in paint order: stroke number, then stamping order.
+FrameVector<uint32_t> paint_order(const SplatList& splats) {
+  FrameVector<uint64_t> keys(splats.size());
+  for (size_t i = 0; i < splats.size(); ++i)
+    keys[i] = uint64_t(uint32_t(splats[i].stroke_number) ^ 0x80000000u) << 32 | uint64_t(i);
+  tbb::parallel_sort(keys.begin(), keys.end());
+  FrameVector<uint32_t> order(splats.size());
+  for (size_t i = 0; i < keys.size(); ++i) order[i] = uint32_t(keys[i] & 0xffffffffu);
+  return order;
+}
+
 PixelRect checked_window(const Camera& camera, PixelRect window) {
   if (window.empty()) return {0, 0, camera.width(), camera.height()};
   if (window.x0 < 0 || window.y0 < 0 || window.x1() > camera.width() ||
@@ -51,6 +83,10 @@ FrameRenderer::FrameRenderer(const Camera& camera, Strokes strokes, std::vector<
   if (brushes_.empty()) throw std::invalid_argument("at least one brush is needed");
   if (!std::isfinite(settings.depth_offset_per_stroke) || settings.depth_offset_per_stroke < 0.0)
     throw std::invalid_argument("depth offset per stroke must be a non-negative number");
+  validate_mixed_order_settings(mixed_order_settings(settings));
+  if (settings.fragment_memory_budget == 0)
+    throw std::invalid_argument("fragment memory budget must be positive");
+  a_buffer_workspaces_ = std::make_unique<TileABufferWorkspaces>();
   const PixelRect& w = grid_.window();
   color_ = ImageRGBA(w.width, w.height, settings.background);
   depth_ = ImageFloat(w.width, w.height, kEmptyDepth);
@@ -62,8 +98,12 @@ void FrameRenderer::prepare() {
   stamping.canvas_texture = canvas_texture_.has_value();
   stamping.canvas_fades = settings_.canvas_fades;
   stamped_ = stamp_strokes(strokes_, camera_, stamping);
+  // Depth offset composites the tile's splats in offset-depth order; the A-buffer methods
+  // fill every pixel in paint order, so a fragment's index in its pixel is its paint rank.
   const FrameVector<uint32_t> order =
-      depth_offset_order(stamped_.splats, settings_.depth_offset_per_stroke);
+      settings_.method == CompositeMethod::DepthOffset
+          ? depth_offset_order(stamped_.splats, settings_.depth_offset_per_stroke)
+          : paint_order(stamped_.splats);
   tile_bins_ = bin_splats_to_tiles(stamped_.splats, order, grid_);
   prepared_ = true;
 }
@@ -86,10 +126,29 @@ SplatShading FrameRenderer::tile_shading() const {
   return shading;
 }
 
+FrameRenderer::~FrameRenderer() = default;
+FrameRenderer::FrameRenderer(FrameRenderer&&) noexcept = default;
+
+size_t FrameRenderer::tile_fragment_bytes() const {
+  // Every thread may hold one tile's A-buffer at a time.
+  const size_t threads = size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
+  return std::max<size_t>(1, settings_.fragment_memory_budget / threads);
+}
+
 void FrameRenderer::render_tile(int index, const SplatShading& shading) {
-  composite_tile_front_to_back(stamped_.splats, tile_bins_.begin(index), tile_bins_.end(index),
-                               shading, grid_.tile(index), grid_.window(), settings_.background,
-                               color_, depth_);
+  if (settings_.method == CompositeMethod::DepthOffset) {
+    composite_tile_front_to_back(stamped_.splats, tile_bins_.begin(index),
+                                 tile_bins_.end(index), shading, grid_.tile(index),
+                                 grid_.window(), settings_.background, color_, depth_);
+    return;
+  }
+  const ABufferComposite method = settings_.method == CompositeMethod::MixedOrder
+                                      ? ABufferComposite::MixedOrder
+                                      : ABufferComposite::DepthOnly;
+  composite_tile_a_buffer(stamped_.splats, tile_bins_.begin(index), tile_bins_.end(index),
+                          shading, grid_.tile(index), grid_.window(), settings_.background,
+                          method, mixed_order_settings(settings_), tile_fragment_bytes(),
+                          a_buffer_workspaces_->per_thread.local(), color_, depth_);
 }
 
 bool FrameRenderer::render(const std::function<bool(int, int)>& progress,

@@ -12,24 +12,36 @@
 #include "stroke/strokes.h"
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace impasto {
 
-enum class CompositeMethod { DepthOffset };
+// DepthOffset: splats sorted by offset depth (Eq. 2.3) and composited front to back.
+// MixedOrder: per-pixel mixed-order compositing (§2.2.5) from tile A-buffers.
+// DepthOnly: its depth-only variant (S a plain sum, stroke order ignored).
+enum class CompositeMethod { DepthOffset, MixedOrder, DepthOnly };
 
-// Parses "DEPTH_OFFSET"; throws std::invalid_argument naming the value otherwise.
+// Parses "DEPTH_OFFSET", "MIXED_ORDER" or "DEPTH_ONLY"; throws std::invalid_argument naming
+// the value otherwise.
 CompositeMethod parse_composite_method(const std::string& name);
 
 struct RenderSettings {
   CompositeMethod method = CompositeMethod::DepthOffset;
   double depth_offset_per_stroke = 1e-5;  // c of Eq. 2.3, scene units per stroke number
+  double paint_order_window = 0.05;       // d of §2.2.5, scene units, > 0 (mixed order)
+  double smoothing = 0.5;                 // γ of §2.2.5, in (0, 1] (mixed order)
+  // Bytes that the tile A-buffers of all threads may hold together (mixed order and depth
+  // only): a tile whose fragments might not fit its share is split into smaller parts.
+  size_t fragment_memory_budget = size_t(2) << 30;
   int tile_size = 64;                     // pixels
   Vec4f background{0.0f};                 // premultiplied RGBA under the painting
   CanvasFadeRanges canvas_fades;
 };
+
+struct TileABufferWorkspaces;
 
 class FrameRenderer {
  public:
@@ -39,6 +51,8 @@ class FrameRenderer {
   FrameRenderer(const Camera& camera, Strokes strokes, std::vector<Brush> brushes,
                 std::optional<CanvasTexture> canvas_texture, const RenderSettings& settings,
                 PixelRect window = {});
+  ~FrameRenderer();
+  FrameRenderer(FrameRenderer&&) noexcept;
 
   // Validates the strokes (std::invalid_argument naming the first bad one), stamps them,
   // orders the splats and bins them into tiles.
@@ -66,6 +80,7 @@ class FrameRenderer {
  private:
   SplatShading tile_shading() const;
   void render_tile(int index, const SplatShading& shading);
+  size_t tile_fragment_bytes() const;
 
   Camera camera_;
   Strokes strokes_;
@@ -78,6 +93,7 @@ class FrameRenderer {
   TileBins tile_bins_;
   ImageRGBA color_;
   ImageFloat depth_;
+  std::unique_ptr<TileABufferWorkspaces> a_buffer_workspaces_;  // one per thread
 };
 
 }  // namespace impasto

@@ -1,5 +1,6 @@
 """The add-on's render camera projects exactly as Blender does (world_to_camera_view)."""
 import itertools
+import zlib
 
 import bpy
 import numpy as np
@@ -25,7 +26,9 @@ CASES = list(itertools.product(
 @pytest.mark.parametrize("camera_type, sensor_fit, resolution, percentage, shift_aspect", CASES)
 def test_projection_matches_world_to_camera_view(scene, camera_type, sensor_fit, resolution,
                                                  percentage, shift_aspect):
-    rng = np.random.default_rng(hash((camera_type, sensor_fit, resolution, percentage)) % 2**32)
+    # A seed from the case itself (Python's str hash changes from run to run).
+    rng = np.random.default_rng(zlib.crc32(repr((camera_type, sensor_fit, resolution, percentage,
+                                                 shift_aspect)).encode()))
     shift_x, shift_y, aspect_x, aspect_y = shift_aspect
     render = scene.render
     render.resolution_x, render.resolution_y = resolution

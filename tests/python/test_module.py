@@ -233,6 +233,38 @@ def test_frame_renderer_border_window_and_settings():
         _impasto.RenderSettings(method="MIXED_ORDER_TYPO")
 
 
+def test_mixed_order_settings_and_limits():
+    """Mixed order with d far beyond the depth range is paint order, which the depth offset
+    method gives with an offset per stroke larger than the depth range."""
+    strokes = make_strokes([
+        ([[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]], {"stroke_number": 0}),
+        ([[-1.0, 0.1, 1.0], [1.0, 0.1, 1.0]], {"stroke_number": 1}),
+        ([[-1.0, -0.1, 0.0], [1.0, -0.1, 0.0]], {"stroke_number": 2}),
+    ])
+    brushes = [_impasto.Brush.soft_round()]
+
+    def render(**kwargs):
+        renderer = _impasto.FrameRenderer(camera_at(), strokes, brushes,
+                                          settings=_impasto.RenderSettings(**kwargs))
+        assert renderer.render()
+        return renderer.combined(), renderer.depth()
+
+    settings = _impasto.RenderSettings(method="MIXED_ORDER", paint_order_window=0.2, smoothing=0.25)
+    assert settings.paint_order_window == 0.2 and settings.smoothing == 0.25
+    assert settings.fragment_memory_budget == 2 ** 31
+    paint_order, _ = render(method="DEPTH_OFFSET", depth_offset_per_stroke=10.0)
+    mixed, mixed_depth = render(method="MIXED_ORDER", paint_order_window=1e3)
+    np.testing.assert_allclose(mixed, paint_order, atol=2.0 / 1024)
+    depth_only, _ = render(method="DEPTH_ONLY", paint_order_window=0.05, fragment_memory_budget=4096)
+    assert np.all(np.isfinite(depth_only))
+    np.testing.assert_allclose(depth_only[..., 3], mixed[..., 3], atol=1e-6)
+    assert np.any(mixed_depth < 1e10)
+    for bad in ({"paint_order_window": 0.0}, {"smoothing": 0.0}, {"smoothing": 1.5}):
+        with pytest.raises(ValueError):
+            _impasto.FrameRenderer(camera_at(), strokes, brushes,
+                                   settings=_impasto.RenderSettings(method="MIXED_ORDER", **bad))
+
+
 def test_stamp_returns_front_to_back_arrays():
     # Two overlapping strokes at different depths, and a later stroke on the same plane.
     strokes = make_strokes([

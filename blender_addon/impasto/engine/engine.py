@@ -80,6 +80,7 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
             canvas_texture=brush_export.canvas_texture(settings),
             settings=impasto.RenderSettings(
                 method=settings.method, depth_offset_per_stroke=settings.depth_offset_per_stroke,
+                paint_order_window=settings.paint_order_window, smoothing=settings.smoothing,
                 tile_size=settings.tile_size, background=background),
             window=(x0, y0, width, height))
         self.update_stats("", f"impasto: stamping {gathered.stroke_count} strokes")

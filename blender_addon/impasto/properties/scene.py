@@ -8,8 +8,27 @@ class IMPASTO_PG_render_settings(bpy.types.PropertyGroup):
         description="How overlapping strokes are composited",
         items=[('DEPTH_OFFSET', "Depth Offset",
                 "Sort splats by depth, each stroke pushed back by its stroke number times the "
-                "depth offset, so later strokes paint over earlier ones on the same surface")],
+                "depth offset, so later strokes paint over earlier ones on the same surface"),
+               ('MIXED_ORDER', "Mixed Order",
+                "Per pixel, paint order among fragments closer in depth than the paint order "
+                "window and depth order between farther ones, blended smoothly (slower, "
+                "free of popping)"),
+               ('DEPTH_ONLY', "Depth Only",
+                "Per pixel, a smooth depth order that ignores the paint order: fragments "
+                "within the paint order window blend by depth")],
         default='DEPTH_OFFSET',
+    )
+    paint_order_window: bpy.props.FloatProperty(
+        name="Paint Order Window",
+        description="Depth range (scene units) within which fragments composite in paint "
+                    "order; farther apart they composite in depth order",
+        default=0.05, min=1e-6, soft_max=1.0, precision=4, step=0.1, subtype='DISTANCE',
+    )
+    smoothing: bpy.props.FloatProperty(
+        name="Smoothing",
+        description="Width of the blend between paint order and depth order, as a fraction "
+                    "of the paint order window (lower: quicker transitions, more popping)",
+        default=0.5, min=0.001, max=1.0, subtype='FACTOR',
     )
     depth_offset_per_stroke: bpy.props.FloatProperty(
         name="Depth Offset per Stroke",

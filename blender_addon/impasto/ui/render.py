@@ -45,7 +45,11 @@ class IMPASTO_PT_render_settings(ImpastoRenderPanel, bpy.types.Panel):
         draw_core_status(layout)
         settings = context.scene.impasto
         layout.prop(settings, "method")
-        layout.prop(settings, "depth_offset_per_stroke")
+        if settings.method == 'DEPTH_OFFSET':
+            layout.prop(settings, "depth_offset_per_stroke")
+        else:
+            layout.prop(settings, "paint_order_window")
+            layout.prop(settings, "smoothing")
         layout.prop(settings, "tile_size")
         layout.prop(settings, "use_canvas_texture")
         column = layout.column()

@@ -205,6 +205,22 @@ TEST(FrameRenderer, InvalidInputThrowsClearly) {
   EXPECT_NE(brush.find("stroke 5"), std::string::npos) << brush;
   EXPECT_THROW(parse_composite_method("MIXED"), std::invalid_argument);
   EXPECT_EQ(parse_composite_method("DEPTH_OFFSET"), CompositeMethod::DepthOffset);
+  EXPECT_EQ(parse_composite_method("MIXED_ORDER"), CompositeMethod::MixedOrder);
+  EXPECT_EQ(parse_composite_method("DEPTH_ONLY"), CompositeMethod::DepthOnly);
+  for (const double window : {0.0, -1.0, std::nan("")}) {
+    RenderSettings bad_window = settings;
+    bad_window.paint_order_window = window;
+    const std::string m = message_of(
+        [&] { FrameRenderer(camera, painting(), two_brushes(), std::nullopt, bad_window); });
+    EXPECT_NE(m.find("paint order window"), std::string::npos) << m;
+  }
+  for (const double smoothing : {0.0, 1.5}) {
+    RenderSettings bad_smoothing = settings;
+    bad_smoothing.smoothing = smoothing;
+    const std::string m = message_of(
+        [&] { FrameRenderer(camera, painting(), two_brushes(), std::nullopt, bad_smoothing); });
+    EXPECT_NE(m.find("smoothing"), std::string::npos) << m;
+  }
 }
 
 TEST(FrameRenderer, RenderTilesNeedsPrepareAndValidRange) {
@@ -291,6 +307,119 @@ TEST(FrameRenderer, ConstantCanvasTextureScalesAlpha) {
     for (int c = 0; c < 4; ++c)
       worst = std::max(worst, double(std::abs(half.combined().data()[i][c] - canvas.combined().data()[i][c])));
   EXPECT_LT(worst, 1e-5);
+}
+
+// Strokes on two planes half a unit apart (depths 4.5 and 5 from the camera), painted in
+// alternation so that later strokes of the far plane follow earlier ones of the near plane;
+// every point jittered in depth by up to 0.005, so splat depths differ.
+Strokes two_surface_painting() {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  Strokes strokes;
+  for (int k = 0; k < 80; ++k) {
+    const float plane = k % 2 ? 0.5f : 0.0f;
+    std::vector<Vec3f> points;
+    Vec3f p(-2.0f + 4.0f * u(rng), -1.5f + 3.0f * u(rng), plane);
+    for (int i = 0; i < 4; ++i) {
+      points.push_back(Vec3f(p.x, p.y, plane + 0.005f * u(rng)));
+      p += Vec3f(0.3f * (u(rng) - 0.5f), 0.3f * (u(rng) - 0.5f), 0.0f);
+    }
+    test::StrokeStyleParams style;
+    style.color = Vec3f(u(rng), u(rng), u(rng));
+    style.flow = 0.4f + 0.6f * u(rng);
+    style.stroke_number = k;
+    style.seed = uint32_t(k + 1);
+    test::add_stroke(strokes, points, {0.12f}, style);
+  }
+  return strokes;
+}
+
+double largest_difference(const ImageRGBA& a, const ImageRGBA& b) {
+  double largest = 0.0;
+  for (size_t i = 0; i < a.pixel_count(); ++i)
+    for (int c = 0; c < 4; ++c)
+      largest = std::max(largest, double(std::abs(a.data()[i][c] - b.data()[i][c])));
+  return largest;
+}
+
+RenderSettings method_settings(CompositeMethod method, double paint_order_window) {
+  RenderSettings s = settings_with_tile(32);
+  s.method = method;
+  s.paint_order_window = paint_order_window;
+  return s;
+}
+
+TEST(FrameRenderer, MixedOrderSpansDepthOrderToPaintOrder) {
+  const Strokes strokes = two_surface_painting();
+  // Each compositor stops at a transmittance of kOpaqueTransmittance: both are that close.
+  const double tolerance = 2.0 * double(kOpaqueTransmittance) + 1e-5;
+  // d below the float spacing of the depths: depth order, equal depths in paint order, which
+  // is the depth offset method with an offset too small to reorder distinct depths.
+  RenderSettings depth_order = method_settings(CompositeMethod::DepthOffset, 0.05);
+  depth_order.depth_offset_per_stroke = 1e-12;
+  const FrameRenderer by_depth = render(strokes, depth_order);
+  const FrameRenderer tiny = render(strokes, method_settings(CompositeMethod::MixedOrder, 1e-7));
+  EXPECT_LT(largest_difference(tiny.combined(), by_depth.combined()), tolerance);
+  // d beyond the depth range: paint order, the depth offset method with an offset per stroke
+  // larger than the depth range.
+  RenderSettings paint_order = method_settings(CompositeMethod::DepthOffset, 0.05);
+  paint_order.depth_offset_per_stroke = 1.0;
+  const FrameRenderer by_paint = render(strokes, paint_order);
+  const FrameRenderer huge = render(strokes, method_settings(CompositeMethod::MixedOrder, 1e3));
+  EXPECT_LT(largest_difference(huge.combined(), by_paint.combined()), tolerance);
+  // The two orders do differ on this scene, and a window between the planes' separation and
+  // their thickness keeps the near plane in front: close to depth order of the planes.
+  EXPECT_GT(largest_difference(by_depth.combined(), by_paint.combined()), 0.3);
+  // The Depth pass is the depth order's wherever the alpha crosses 1/255 at the same fragment.
+  int same_depth = 0;
+  for (size_t i = 0; i < tiny.depth().pixel_count(); ++i)
+    same_depth += tiny.depth().data()[i] == by_depth.depth().data()[i];
+  EXPECT_GT(same_depth, int(tiny.depth().pixel_count() * 99 / 100));
+}
+
+TEST(FrameRenderer, DepthOnlyHasTheAlphaOfMixedOrder) {
+  // The final composite's alpha depends on the fragments' alphas alone.
+  const Strokes strokes = two_surface_painting();
+  const FrameRenderer mixed = render(strokes, method_settings(CompositeMethod::MixedOrder, 0.05));
+  const FrameRenderer depth_only = render(strokes, method_settings(CompositeMethod::DepthOnly, 0.05));
+  double largest_alpha = 0.0;
+  for (size_t i = 0; i < mixed.combined().pixel_count(); ++i) {
+    const Vec4f p = depth_only.combined().data()[i];
+    for (int c = 0; c < 4; ++c) EXPECT_TRUE(std::isfinite(p[c]));
+    largest_alpha = std::max(largest_alpha, double(std::abs(p.w - mixed.combined().data()[i].w)));
+  }
+  EXPECT_LT(largest_alpha, 1e-6);
+  EXPECT_GT(largest_difference(mixed.combined(), depth_only.combined()), 0.01);
+}
+
+TEST(FrameRenderer, MixedOrderPixelsIgnoreTilesThreadsAndMemoryBudget) {
+  const Strokes strokes = painting();
+  RenderSettings settings = method_settings(CompositeMethod::MixedOrder, 0.2);
+  const FrameRenderer reference = render(strokes, settings);
+  const auto same = [&](const FrameRenderer& other) {
+    EXPECT_TRUE(test::bitwise_equal(reference.combined(), other.combined()));
+    EXPECT_TRUE(test::bitwise_equal(reference.depth(), other.depth()));
+  };
+  for (const int tile : {7, 64}) {
+    RenderSettings tiled = settings;
+    tiled.tile_size = tile;
+    same(render(strokes, tiled));
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    same(render(strokes, settings));
+  }
+  // A budget too small for any tile: tiles split down to parts of one pixel.
+  RenderSettings tight = settings;
+  tight.fragment_memory_budget = 1000;
+  same(render(strokes, tight));
+  // The border window crops the full frame.
+  const PixelRect window{37, 21, 91, 67};
+  const FrameRenderer border = render(strokes, settings, window);
+  for (int y = 0; y < window.height; ++y)
+    for (int x = 0; x < window.width; ++x)
+      ASSERT_EQ(border.combined().at(x, y),
+                reference.combined().at(window.x0 + x, window.y0 + y));
 }
 
 }  // namespace

@@ -1,0 +1,78 @@
+#pragma once
+// The A-buffer of one tile: every fragment (premultiplied colour, alpha, depth, stroke number)
+// of every pixel kept, not composited, so that a per-pixel function (mixed-order compositing,
+// §2.2.5) sees all of them. Fragments of a pixel are stored contiguously in arrival order: a
+// tile filled with its splats in paint order gives every pixel its fragments in paint order,
+// whose array index is then the paint rank.
+#include "base/frame_memory.h"
+#include "base/image.h"
+#include "base/tiles.h"
+#include "composite/mixed_order.h"
+#include "composite/splat_rasterizer.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace impasto {
+
+class TileABuffer {
+ public:
+  // Rasterises the splats [splats_begin, splats_end) (indices into `splats`, in the order
+  // their fragments should arrive) over the pixels of `rect` (full-frame pixels). Buffers
+  // grow to at most fragment_bound(...) fragments and are kept for the next fill.
+  void fill(const SplatList& splats, const uint32_t* splats_begin, const uint32_t* splats_end,
+            const SplatShading& shading, const PixelRect& rect);
+
+  const PixelRect& rect() const { return rect_; }
+  size_t fragment_count() const { return fragments_.size(); }
+  // The fragments of pixel (x, y) of the rect (rect-relative), in arrival order.
+  const MixedOrderFragment* pixel_begin(int x, int y) const {
+    return fragments_.data() + first_[pixel(x, y)];
+  }
+  size_t pixel_count(int x, int y) const {
+    const size_t i = pixel(x, y);
+    return size_t(first_[i + 1] - first_[i]);
+  }
+
+  // Bytes a fragment occupies while the buffer fills (arrival list, pixel index, grouped copy).
+  static constexpr size_t kBytesPerFragment =
+      2 * sizeof(MixedOrderFragment) + sizeof(uint32_t);
+
+ private:
+  size_t pixel(int x, int y) const { return size_t(y) * size_t(rect_.width) + size_t(x); }
+  PixelRect rect_;
+  FrameVector<MixedOrderFragment> arrivals_;  // in arrival order
+  FrameVector<uint32_t> arrival_pixels_;      // rect pixel of each arrival
+  FrameVector<uint32_t> first_;               // pixel p's fragments: [first[p], first[p + 1])
+  FrameVector<MixedOrderFragment> fragments_; // grouped by pixel, arrival order kept
+};
+
+// An upper bound of the fragments that the splats [splats_begin, splats_end) produce in
+// `rect`: the sum of their bounding boxes' areas within it.
+size_t fragment_bound(const SplatList& splats, const uint32_t* splats_begin,
+                      const uint32_t* splats_end, const PixelRect& rect);
+
+// What a tile needs to composite its A-buffer; one per thread.
+struct TileABufferWorkspace {
+  TileABuffer buffer;
+  MixedOrderWorkspace pixel;
+};
+
+enum class ABufferComposite { MixedOrder, DepthOnly };
+
+// Composites the pixels of `tile` from their A-buffer: the splats [splats_begin, splats_end)
+// in paint order (stroke number, then stamping order), each pixel by mixed_order_composite or
+// depth_only_composite with `settings`, over `background` (premultiplied RGBA). `color` and
+// `depth` cover `window` (full-frame rect); depth is the Depth pass of
+// composite_tile_front_to_back (kEmptyDepth where the alpha never reaches 1/255). A tile
+// whose fragments could exceed `max_fragment_bytes` (fragment_bound x
+// TileABuffer::kBytesPerFragment) is split in halves until they fit or a part is one pixel.
+void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_begin,
+                             const uint32_t* splats_end, const SplatShading& shading,
+                             const PixelRect& tile, const PixelRect& window,
+                             const Vec4f& background, ABufferComposite method,
+                             const MixedOrderSettings& settings, size_t max_fragment_bytes,
+                             TileABufferWorkspace& workspace, ImageRGBA& color,
+                             ImageFloat& depth);
+
+}  // namespace impasto

@@ -1,0 +1,293 @@
+#include "composite/mixed_order.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace impasto {
+
+void validate_mixed_order_settings(const MixedOrderSettings& settings) {
+  if (!std::isfinite(settings.paint_order_window) || !(settings.paint_order_window > 0.0))
+    throw std::invalid_argument("paint order window d must be a positive finite depth, got " +
+                                std::to_string(settings.paint_order_window));
+  if (!(settings.smoothing > 0.0 && settings.smoothing <= 1.0))
+    throw std::invalid_argument("smoothing gamma must lie in (0, 1], got " +
+                                std::to_string(settings.smoothing));
+  if (!(settings.opaque_transmittance >= 0.0 && settings.opaque_transmittance < 1.0))
+    throw std::invalid_argument("opaque transmittance epsilon must lie in [0, 1), got " +
+                                std::to_string(settings.opaque_transmittance));
+}
+
+namespace {
+// The bits of a float as an unsigned integer that sorts in the same order as the float.
+uint32_t sortable_bits(float value) {
+  uint32_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
+}
+}  // namespace
+
+// The steps of §2.2.5 on one pixel, in the workspace's buffers. PaintOrderTree selects S:
+// the paint-order composite (a binary tree over ranks) or the depth-only plain sum.
+class MixedOrderSolver {
+ public:
+  MixedOrderSolver(const MixedOrderFragment* fragments, size_t count,
+                   const MixedOrderSettings& settings, MixedOrderWorkspace& workspace)
+      : fragments_(fragments), count_(count), settings_(settings), ws_(workspace) {}
+
+  template <bool PaintOrderTree>
+  MixedOrderPixel run(const Vec4f& background, float empty_depth) {
+    validate_mixed_order_settings(settings_);
+    if (count_ > size_t(UINT32_MAX))
+      throw std::invalid_argument("more than 2^32 - 1 fragments in one pixel");
+    sort_by_depth();
+    limit_to_early_out_reach();
+    if (PaintOrderTree) assign_ranks();
+    integrate_replacement_colors<PaintOrderTree>();
+    return composite_in_depth_order(background, empty_depth);
+  }
+
+ private:
+  using Composite = MixedOrderWorkspace::Composite;
+  static constexpr Composite kIdentity{{0.0, 0.0, 0.0}, 1.0};  // (0, 0): no fragment
+
+  size_t input_index(size_t position) const { return size_t(ws_.depth_keys[position] & 0xffffffffu); }
+  const MixedOrderFragment& at_depth(size_t position) const {
+    return fragments_[input_index(position)];
+  }
+
+  // Depth order of the fragments with non-zero alpha (Property 3: the others have no effect on
+  // S nor on the final composite), ties in input order.
+  void sort_by_depth() {
+    auto& keys = ws_.depth_keys;
+    keys.clear();
+    for (size_t i = 0; i < count_; ++i) {
+      const MixedOrderFragment& f = fragments_[i];
+      if (!std::isfinite(f.depth))
+        throw std::invalid_argument("fragment depth is not a finite number");
+      if (f.alpha > 0.0f) keys.push_back(uint64_t(sortable_bits(f.depth)) << 32 | uint64_t(i));
+    }
+    std::sort(keys.begin(), keys.end());
+    reach_ = keys.size();
+  }
+
+  // The early-out: the depth-order transmittance depends on the alphas alone. Once it falls
+  // below ε at fragment k, fragments at z >= z_k + (1 + γ) d / 2 lie outside the S window of
+  // every z within γd/2 of z_1..z_k, and all that lies behind fragment k is weighted by less
+  // than ε: leave them out.
+  void limit_to_early_out_reach() {
+    const double epsilon = settings_.opaque_transmittance;
+    if (epsilon <= 0.0) return;
+    double transmittance = 1.0;
+    for (size_t k = 0; k < reach_; ++k) {
+      transmittance *= 1.0 - double(at_depth(k).alpha);
+      if (transmittance < epsilon) {
+        const double limit = double(at_depth(k).depth) +
+                             (1.0 + settings_.smoothing) * settings_.paint_order_window / 2.0;
+        size_t end = k + 1;
+        while (end < reach_ && double(at_depth(end).depth) < limit) ++end;
+        reach_ = end;
+        return;
+      }
+    }
+  }
+
+  // Ranks 0..reach-1 of the kept fragments in paint order (stroke number, then input index),
+  // stored per depth-order position. Input already in paint order needs no sort: the rank is
+  // the count of kept fragments before it.
+  void assign_ranks() {
+    auto& rank = ws_.rank;
+    auto& rank_by_input = ws_.rank_by_input;
+    rank_by_input.assign(count_, 0);
+    for (size_t p = 0; p < reach_; ++p) rank_by_input[input_index(p)] = 1;
+    bool in_paint_order = true;
+    for (size_t i = 1; i < count_ && in_paint_order; ++i)
+      in_paint_order = fragments_[i - 1].stroke_number <= fragments_[i].stroke_number;
+    if (in_paint_order) {
+      uint32_t next = 0;
+      for (size_t i = 0; i < count_; ++i)
+        if (rank_by_input[i]) rank_by_input[i] = next++;
+    } else {
+      // (stroke number with its sign bit flipped) << 32 | input index sorts in paint order.
+      auto& keys = ws_.paint_keys;
+      keys.clear();
+      for (size_t p = 0; p < reach_; ++p) {
+        const size_t i = input_index(p);
+        keys.push_back(uint64_t(uint32_t(fragments_[i].stroke_number) ^ 0x80000000u) << 32 |
+                       uint64_t(i));
+      }
+      std::sort(keys.begin(), keys.end());
+      for (size_t r = 0; r < keys.size(); ++r)
+        rank_by_input[size_t(keys[r] & 0xffffffffu)] = uint32_t(r);
+    }
+    rank.resize(reach_);
+    for (size_t p = 0; p < reach_; ++p) rank[p] = rank_by_input[input_index(p)];
+  }
+
+  // Leaf `rank` of the paint tree set to `value`, and the path to the root recomputed: every
+  // node holds the composite of its children in reverse order, the right child (later
+  // strokes) on top, in the β form (c1, β1) ⊕ (c2, β2) = (c1 + β1 c2, β1 β2) of §2.2.1.
+  void set_leaf(size_t rank, const Composite& value) {
+    Composite* tree = ws_.tree.data();
+    size_t node = leaf_count_ + rank;
+    tree[node] = value;
+    for (node >>= 1; node != 0; node >>= 1) {
+      const Composite& left = tree[2 * node];
+      const Composite& right = tree[2 * node + 1];
+      Composite& parent = tree[node];
+      for (int c = 0; c < 3; ++c) parent.color[c] = right.color[c] + right.transmittance * left.color[c];
+      parent.transmittance = right.transmittance * left.transmittance;
+    }
+  }
+
+  // (c'_i, α'_i) of §2.2.5 for every kept fragment. A sweep over the events z_i ± d/2 (where
+  // fragment i enters and leaves the S window) and z_i ± γd/2 (where fragment i's box filter
+  // opens and closes): between two consecutive events S and the set of open box filters are
+  // constant, the open ones the depth-order positions [closed, opened). The sub-interval's
+  // S × length / (γd) is added to the difference Δ_closed and subtracted from Δ_opened, and a
+  // prefix sum over the differences gives the integrals (at most 4n sub-intervals, O(1) each).
+  template <bool PaintOrderTree>
+  void integrate_replacement_colors() {
+    const size_t n = reach_;
+    auto& deltas = ws_.integral_deltas;
+    deltas.assign(4 * (n + 1), 0.0);
+    if (n == 0) return;
+    if (PaintOrderTree) {
+      leaf_count_ = 1;
+      while (leaf_count_ < n) leaf_count_ *= 2;
+      // Nodes not yet used are the identity (0, 1); the sweep removes every fragment it
+      // inserts, which leaves the whole tree the identity again for the next pixel.
+      if (ws_.tree.size() < 2 * leaf_count_)
+        ws_.tree.resize(2 * leaf_count_, kIdentity);
+    }
+    const double half_window = settings_.paint_order_window / 2.0;
+    const double box_width = settings_.smoothing * settings_.paint_order_window;
+    const double half_box = box_width / 2.0;
+    // The four event positions of every fragment, in depth order, relative to the nearest
+    // fragment (in double: full precision), and the leaf values of the paint tree.
+    const double origin = double(at_depth(0).depth);
+    auto& events = ws_.events;
+    events.resize(n + 1);
+    for (size_t p = 0; p < n; ++p) {
+      const MixedOrderFragment& f = at_depth(p);
+      const double z = double(f.depth) - origin;
+      events[p] = {z - half_window, z - half_box, z + half_box, z + half_window,
+                   {{double(f.color.x), double(f.color.y), double(f.color.z)},
+                    1.0 - double(f.alpha)},
+                   double(f.alpha)};
+    }
+    constexpr double kBeyond = std::numeric_limits<double>::infinity();
+    // A sentinel after the last fragment, whose events never come.
+    events[n].enter = events[n].open = events[n].close = events[n].exit = kBeyond;
+    size_t entered = 0, exited = 0, opened = 0, closed = 0;
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};  // the depth-only S: Σ (c_i, α_i) in the window
+    double position = events[0].enter;
+    while (closed < n) {
+      // The next event; since γ <= 1 each fragment's events come in the order enter, open,
+      // close, exit, and every sequence is in depth order.
+      const double next = std::min(std::min(events[entered].enter, events[opened].open),
+                                   std::min(events[closed].close, events[exited].exit));
+      if (opened > closed && next > position) {
+        double s[4];
+        if (PaintOrderTree) {
+          const Composite& root = ws_.tree[1];
+          s[0] = root.color[0], s[1] = root.color[1], s[2] = root.color[2];
+          s[3] = 1.0 - root.transmittance;
+        } else {
+          std::copy(sum, sum + 4, s);
+        }
+        const double weight = (next - position) / box_width;
+        double* add = &deltas[4 * closed];
+        double* subtract = &deltas[4 * opened];
+        for (int c = 0; c < 4; ++c) {
+          add[c] += weight * s[c];
+          subtract[c] -= weight * s[c];
+        }
+      }
+      position = next;
+      for (; events[entered].enter <= position; ++entered) {
+        if (PaintOrderTree)
+          set_leaf(ws_.rank[entered], events[entered].leaf);
+        else
+          add_to_sum(sum, events[entered], 1.0);
+      }
+      for (; events[exited].exit <= position; ++exited) {
+        if (PaintOrderTree)
+          set_leaf(ws_.rank[exited], kIdentity);
+        else
+          add_to_sum(sum, events[exited], -1.0);
+      }
+      while (events[opened].open <= position) ++opened;
+      while (events[closed].close <= position) ++closed;
+    }
+    // The fragments still in the S window leave it, restoring the identity tree.
+    if (PaintOrderTree)
+      for (; exited < entered; ++exited) set_leaf(ws_.rank[exited], kIdentity);
+    // Prefix sum: the differences become the integrals (c'_i, α'_i).
+    for (size_t p = 1; p < n; ++p)
+      for (int c = 0; c < 4; ++c) deltas[4 * p + c] += deltas[4 * (p - 1) + c];
+  }
+
+  // Σ (c_i, α_i) += sign (c_i, α_i).
+  static void add_to_sum(double* sum, const MixedOrderWorkspace::Events& fragment, double sign) {
+    for (int c = 0; c < 3; ++c) sum[c] += sign * fragment.leaf.color[c];
+    sum[3] += sign * fragment.alpha;
+  }
+
+  // C = (c''_1, α_1) ⊕ ... ⊕ (c''_n, α_n) in depth order, c''_i = c'_i α_i / α'_i, over the
+  // background; the Depth pass where the alpha reaches kMixedOrderVisibleAlpha.
+  MixedOrderPixel composite_in_depth_order(const Vec4f& background, float empty_depth) const {
+    const auto& integrals = ws_.integral_deltas;
+    double color[3] = {0.0, 0.0, 0.0};
+    double transmittance = 1.0;
+    MixedOrderPixel pixel;
+    pixel.depth = empty_depth;
+    constexpr double kVisibleTransmittance = 1.0 - double(kMixedOrderVisibleAlpha);
+    for (size_t p = 0; p < reach_; ++p) {
+      const MixedOrderFragment& f = at_depth(p);
+      const double* integral = &integrals[4 * p];
+      // α'_i >= α_i > 0 in exact arithmetic (fragment i is in the S window over its own box).
+      const double scale = integral[3] > 0.0 ? double(f.alpha) / integral[3] : 0.0;
+      const double weight = transmittance * scale;
+      for (int c = 0; c < 3; ++c) color[c] += weight * integral[c];
+      const double before = transmittance;
+      transmittance *= 1.0 - double(f.alpha);
+      if (before > kVisibleTransmittance && transmittance <= kVisibleTransmittance)
+        pixel.depth = f.depth;
+    }
+    // In double: 1 - T in float would lose the alpha of nearly transparent pixels.
+    const double t = transmittance;
+    pixel.color = Vec4f(float(color[0] + t * background.x), float(color[1] + t * background.y),
+                        float(color[2] + t * background.z),
+                        float((1.0 - t) + t * background.w));
+    return pixel;
+  }
+
+  const MixedOrderFragment* fragments_;
+  size_t count_;
+  const MixedOrderSettings& settings_;
+  MixedOrderWorkspace& ws_;
+  size_t reach_ = 0;       // depth-order positions [0, reach) take part
+  size_t leaf_count_ = 1;  // leaves of the paint tree, a power of two >= reach
+};
+
+MixedOrderPixel mixed_order_composite(const MixedOrderFragment* fragments, size_t count,
+                                      const MixedOrderSettings& settings,
+                                      MixedOrderWorkspace& workspace, const Vec4f& background,
+                                      float empty_depth) {
+  return MixedOrderSolver(fragments, count, settings, workspace)
+      .run<true>(background, empty_depth);
+}
+
+MixedOrderPixel depth_only_composite(const MixedOrderFragment* fragments, size_t count,
+                                     const MixedOrderSettings& settings,
+                                     MixedOrderWorkspace& workspace, const Vec4f& background,
+                                     float empty_depth) {
+  return MixedOrderSolver(fragments, count, settings, workspace)
+      .run<false>(background, empty_depth);
+}
+
+}  // namespace impasto

@@ -1,0 +1,114 @@
+#pragma once
+// Mixed-order compositing of the fragments of one pixel (thesis §2.2.5). Fragments closer
+// than the paint-order window d are composited in paint order, fragments farther apart in
+// depth order, with a smooth transition in between:
+//   S(z)          = paint-order composite of the fragments with depth in (z - d/2, z + d/2),
+//                   later strokes on top, (0, 0) where there are none;
+//   (c'_i, α'_i)  = 1/(γd) ∫_{z_i - γd/2}^{z_i + γd/2} S(z) dz   (box filter of width γd);
+//   c''_i         = c'_i α_i / α'_i;
+//   C             = (c''_1, α_1) ⊕ ... ⊕ (c''_n, α_n)   in depth order, nearest first.
+// C satisfies Properties 1-4 of §2.2.2: same-depth adjacent strokes merge, fragments more
+// than d apart composite in depth order, zero-alpha fragments have no effect, and C is
+// continuous in colours, alphas and depths.
+//
+// The depth-only variant (end of §2.3.3) replaces S by the plain sum of (c_i, α_i) over the
+// same window: a temporally coherent depth order that ignores the paint order (Properties 2-4).
+#include "base/frame_memory.h"
+#include "base/vec.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace impasto {
+
+// One fragment of a pixel.
+struct MixedOrderFragment {
+  Vec3f color;            // premultiplied linear RGB, each component in [0, alpha]
+  float alpha;            // opacity in [0, 1]
+  float depth;            // view-axis depth, scene units, larger is farther from the viewer
+  int32_t stroke_number;  // s, paint order: larger numbers were painted later (on top)
+};
+
+struct MixedOrderSettings {
+  // d: fragments closer than this composite in paint order, farther apart in depth order.
+  // Scene units, > 0 and finite.
+  double paint_order_window = 0.05;
+  // γ in (0, 1]: width of the box filter that smooths S, as a fraction of d.
+  double smoothing = 0.5;
+  // ε of the early-out: once the depth-order transmittance Π(1 - α_j) over the nearest k
+  // fragments falls below ε, only fragments nearer than z_k + (1 + γ) d / 2 take part (the
+  // farther ones cannot reach the replacement colours of fragments 1..k, and everything
+  // behind fragment k is weighted by less than ε), so every channel of the result is within
+  // ε of the exact C. 0 computes C exactly. In [0, 1).
+  double opaque_transmittance = 1.0 / 1024.0;
+};
+
+// Throws std::invalid_argument unless d > 0 is finite, γ is in (0, 1] and ε is in [0, 1).
+void validate_mixed_order_settings(const MixedOrderSettings& settings);
+
+// The composite of one pixel: premultiplied RGBA, and the depth of the depth-order fragment
+// that lifts the alpha of the final composite to kMixedOrderVisibleAlpha (`empty_depth` when it
+// never gets there), the Depth pass of composite_tile_front_to_back.
+struct MixedOrderPixel {
+  Vec4f color{0.0f};
+  float depth = 0.0f;
+};
+constexpr float kMixedOrderVisibleAlpha = 1.0f / 255.0f;
+
+// Scratch buffers of mixed_order_composite and depth_only_composite, kept between calls so
+// that a pixel costs no allocation once the buffers have grown to the largest pixel seen.
+// One per thread.
+class MixedOrderWorkspace {
+ public:
+  MixedOrderWorkspace() = default;
+
+ private:
+  friend class MixedOrderSolver;
+  // (c, β = 1 - α) in the β form of §2.2.1: (c1, β1) ⊕ (c2, β2) = (c1 + β1 c2, β1 β2). In
+  // double: a float β cannot hold 1 - α for α below 6e-8, and c / α of nearly transparent
+  // paint would come apart.
+  struct Composite {
+    double color[3];
+    double transmittance;
+  };
+  FrameVector<uint64_t> depth_keys;       // depth bits << 32 | input index, sorted: depth order
+  FrameVector<uint64_t> paint_keys;       // stroke number << 32 | input index, sorted
+  FrameVector<uint32_t> rank_by_input;    // per input index: rank in paint order
+  FrameVector<uint32_t> rank;             // per depth-order position: leaf of the paint tree
+  // Per depth-order position: where the fragment enters the S window, its box filter opens
+  // and closes, and it leaves the window (depths relative to the nearest fragment), and its
+  // leaf value in the paint tree, and its alpha.
+  struct Events {
+    double enter, open, close, exit;
+    Composite leaf;
+    double alpha;
+  };
+  FrameVector<Events> events;
+  FrameVector<Composite> tree;            // complete binary tree over ranks, root at 1
+  FrameVector<double> integral_deltas;    // per depth-order position, (Δc', Δα') as 4 doubles
+};
+
+// C(f_1, ..., f_n) of §2.2.5 for `count` fragments of one pixel, in any order: the paint order
+// is the stroke number, equal stroke numbers in the order of the array (earlier first). When
+// the array is already in paint order (stroke numbers non-decreasing, as when an A-buffer is
+// filled stroke by stroke) the array index is the rank and no second sort is needed.
+// O(n log n) time (the binary tree over ranks and the event sweep of §2.2.5, integrals kept as
+// differences and recovered by a prefix sum), O(n) memory in `workspace`. `background` is the
+// premultiplied RGBA composited under the result; `empty_depth` the Depth value of a pixel
+// that never becomes visible. Throws std::invalid_argument on invalid settings, a depth that
+// is NaN or infinite, or more than 2^32 - 1 fragments.
+MixedOrderPixel mixed_order_composite(const MixedOrderFragment* fragments, size_t count,
+                                      const MixedOrderSettings& settings,
+                                      MixedOrderWorkspace& workspace,
+                                      const Vec4f& background = Vec4f(0.0f),
+                                      float empty_depth = 1e10f);
+
+// The depth-only variant: S(z) = Σ_{z - d/2 < z_i < z + d/2} (c_i, α_i), the rest as above,
+// stroke numbers ignored. O(n) after the depth sort (a sliding-window sum instead of the tree).
+MixedOrderPixel depth_only_composite(const MixedOrderFragment* fragments, size_t count,
+                                     const MixedOrderSettings& settings,
+                                     MixedOrderWorkspace& workspace,
+                                     const Vec4f& background = Vec4f(0.0f),
+                                     float empty_depth = 1e10f);
+
+}  // namespace impasto
