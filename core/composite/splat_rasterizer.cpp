@@ -48,10 +48,14 @@ TileBins bin_splats_to_tiles(const SplatList& splats, const FrameVector<uint32_t
   return bins;
 }
 
-SplatSampler::SplatSampler(const Splat& splat, const SplatShading& shading) {
+SplatSampler::SplatSampler(const Splat& splat, const SplatShading& shading)
+    : SplatSampler(splat, shading, splat_bounds(splat)) {}
+
+SplatSampler::SplatSampler(const Splat& splat, const SplatShading& shading,
+                           const SplatBounds& bounds) {
   if (!(splat.alpha > 0.0f) || !(splat.radius > 0.0f)) return;
   visible_ = true;
-  bounds_ = splat_bounds(splat);
+  bounds_ = bounds;
   center_ = splat.center;
   centre_column_ = splat.center.x - 0.5f;
   splat_alpha_ = std::min(splat.alpha, 1.0f);
@@ -169,7 +173,7 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
     if (bx0 >= bx1 || by0 >= by1 || covers_only_opaque(by0, by1, bx0, bx1)) continue;
     // A copy whose address never escapes (the constructor is out of line), so its fields stay
     // in registers across the stores into `accumulated`.
-    const SplatSampler constructed(splat, shading);
+    const SplatSampler constructed(splat, shading, bounds);
     const SplatSampler sampler = constructed;
     if (!sampler.visible()) continue;
     const Vec3f color = splat.color;

@@ -61,6 +61,8 @@ struct SplatRowSpan {
 class SplatSampler {
  public:
   SplatSampler(const Splat& splat, const SplatShading& shading);
+  // The same, with the splat's bounds already known (splat_bounds(splat)).
+  SplatSampler(const Splat& splat, const SplatShading& shading, const SplatBounds& bounds);
 
   // Rows [y0, y1) the splat can touch within `clip` (empty when y0 >= y1).
   void rows(const PixelRect& clip, int& y0, int& y1) const;

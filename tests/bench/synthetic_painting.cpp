@@ -19,7 +19,7 @@ SyntheticPainting make_portrait_scale_painting(int stroke_count, int width, int 
   const HashRng rng(seed, 1);
   uint64_t n = 0;
   constexpr int kPointsPerStroke = 8;
-  const double width_px = 9.0;
+  const double width_px = 8.0;
   for (int k = 0; k < stroke_count; ++k) {
     // A point on the front hemisphere, a tangent direction, and a shell radius.
     const double z = rng.uniform(n++) * 0.95 + 0.05;
@@ -30,7 +30,7 @@ SyntheticPainting make_portrait_scale_painting(int stroke_count, int width, int 
     const double angle = 2.0 * M_PI * rng.uniform(n++);
     const Vec3 tangent = std::cos(angle) * u + std::sin(angle) * v;
     const double shell = 1.0 + 0.05 * rng.uniform(n++);
-    const double length = 0.1 + 0.06 * rng.uniform(n++);
+    const double length = 0.089 + 0.053 * rng.uniform(n++);
     for (int i = 0; i < kPointsPerStroke; ++i) {
       const double t = (double(i) / (kPointsPerStroke - 1) - 0.5) * length;
       const Vec3 p = glm::normalize(normal + tangent * t) * shell;
