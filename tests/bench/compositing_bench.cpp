@@ -12,6 +12,7 @@
 #include "composite/mixed_order.h"
 #include "render/frame_renderer.h"
 #include "stroke/stamping.h"
+#include "median_seconds.h"
 #include "synthetic_painting.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -24,19 +25,9 @@
 #include <vector>
 
 using namespace impasto;
+using impasto::bench::median_seconds;
 
 namespace {
-template <typename Fn>
-double median_seconds(int runs, Fn&& fn) {
-  std::vector<double> times;
-  for (int i = 0; i < runs; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    fn();
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
-}
 
 // Runs composite(fragments, count, scratch) -> Vec4f for every pixel of `buffer` in parallel
 // rows, storing the results in `out`.

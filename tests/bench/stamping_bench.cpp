@@ -3,6 +3,7 @@
 // Prints "name: value" lines; timings are medians of several runs.
 #include "render/frame_renderer.h"
 #include "stroke/stamping.h"
+#include "median_seconds.h"
 #include "synthetic_painting.h"
 
 #include <algorithm>
@@ -11,20 +12,8 @@
 #include <vector>
 
 using namespace impasto;
+using impasto::bench::median_seconds;
 
-namespace {
-template <typename Fn>
-double median_seconds(int runs, Fn&& fn) {
-  std::vector<double> times;
-  for (int i = 0; i < runs; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    fn();
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
-}
-}  // namespace
 
 int main() {
   const bench::SyntheticPainting painting = bench::make_portrait_scale_painting();
