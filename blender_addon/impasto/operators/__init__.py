@@ -10,12 +10,5 @@ classes = (
     layer.IMPASTO_OT_apply_stroke_settings,
 )
 
-
-def register():
-    for cls in classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(classes):
-        bpy.utils.unregister_class(cls)
+# Blender's helper: registers in order, unregisters in reverse.
+register, unregister = bpy.utils.register_classes_factory(classes)

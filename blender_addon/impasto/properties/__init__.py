@@ -12,9 +12,11 @@ classes = (
 )
 
 
+register_classes, unregister_classes = bpy.utils.register_classes_factory(classes)
+
+
 def register():
-    for cls in classes:
-        bpy.utils.register_class(cls)
+    register_classes()
     bpy.types.Object.impasto = bpy.props.PointerProperty(type=layer.IMPASTO_PG_layer)
     bpy.types.Scene.impasto = bpy.props.PointerProperty(type=scene.IMPASTO_PG_render_settings)
 
@@ -22,5 +24,4 @@ def register():
 def unregister():
     del bpy.types.Scene.impasto
     del bpy.types.Object.impasto
-    for cls in reversed(classes):
-        bpy.utils.unregister_class(cls)
+    unregister_classes()

@@ -23,9 +23,11 @@ def draw_add_menu(self, context):
                          icon='BRUSH_DATA')
 
 
+register_classes, unregister_classes = bpy.utils.register_classes_factory(classes)
+
+
 def register():
-    for cls in classes:
-        bpy.utils.register_class(cls)
+    register_classes()
     compat.register()
     bpy.types.VIEW3D_MT_add.append(draw_add_menu)
 
@@ -33,5 +35,4 @@ def register():
 def unregister():
     bpy.types.VIEW3D_MT_add.remove(draw_add_menu)
     compat.unregister()
-    for cls in reversed(classes):
-        bpy.utils.unregister_class(cls)
+    unregister_classes()
