@@ -166,6 +166,14 @@ void composite_tile_front_to_back(const SplatList& splats, const uint32_t* tile_
   };
   for (const uint32_t* index = tile_splats_begin; index != tile_splats_end && open_pixels > 0;
        ++index) {
+    // Tiles visit splats in compositing order, scattered through memory: fetch ahead.
+    // A splat may straddle two cache lines.
+    constexpr ptrdiff_t kPrefetchDistance = 8;
+    if (tile_splats_end - index > kPrefetchDistance) {
+      const char* ahead = reinterpret_cast<const char*>(&splats[index[kPrefetchDistance]]);
+      __builtin_prefetch(ahead);
+      __builtin_prefetch(ahead + sizeof(Splat) - 1);
+    }
     const Splat& splat = splats[*index];
     const SplatBounds bounds = splat_bounds(splat);
     const int bx0 = std::max(bounds.x0, tile.x0), bx1 = std::min(bounds.x1, tile.x1());
