@@ -1,6 +1,7 @@
 # The core library: one concept per header/source pair, grouped by module (see shared/DESIGN.md).
 add_library(impasto_core
   base/camera.cpp
+  base/frame_memory.cpp
   base/image.cpp
   base/tiles.cpp
   stroke/strokes.cpp

@@ -58,18 +58,6 @@ PixelRect checked_window(const Camera& camera, PixelRect window) {
 }
 }  // namespace
 
-namespace {
-// Once per process: keep freed blocks of 1 MiB and more in TBB's allocator (see
-// base/frame_memory.h), so the next frame reuses them instead of faulting in fresh pages.
-void retain_large_frame_buffers() {
-  static const bool once = [] {
-    scalable_allocation_mode(TBBMALLOC_SET_HUGE_SIZE_THRESHOLD, 1 << 20);
-    return true;
-  }();
-  (void)once;
-}
-}  // namespace
-
 FrameRenderer::FrameRenderer(const Camera& camera, Strokes strokes, std::vector<Brush> brushes,
                              std::optional<CanvasTexture> canvas_texture,
                              const RenderSettings& settings, PixelRect window)
@@ -79,7 +67,6 @@ FrameRenderer::FrameRenderer(const Camera& camera, Strokes strokes, std::vector<
       canvas_texture_(std::move(canvas_texture)),
       settings_(settings),
       grid_(checked_window(camera, window), settings.tile_size) {
-  retain_large_frame_buffers();
   if (brushes_.empty()) throw std::invalid_argument("at least one brush is needed");
   if (!std::isfinite(settings.depth_offset_per_stroke) || settings.depth_offset_per_stroke < 0.0)
     throw std::invalid_argument("depth offset per stroke must be a non-negative number");
