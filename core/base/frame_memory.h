@@ -14,7 +14,7 @@
 namespace impasto {
 
 constexpr size_t kFrameBlockMin = size_t(1) << 20;        // 1 MiB
-constexpr size_t kFrameBlockCacheMax = size_t(1) << 30;   // 1 GiB kept at most
+constexpr size_t kFrameBlockCacheMax = size_t(1) << 29;   // 512 MiB kept at most
 
 // A block of at least `bytes` bytes, aligned for any scalar or SIMD vector type (16 bytes);
 // throws std::bad_alloc.
