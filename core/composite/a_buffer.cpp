@@ -45,14 +45,15 @@ size_t fragment_bound(const SplatList& splats, const uint32_t* splats_begin,
   return bound;
 }
 
-namespace {
-void composite_rect(const SplatList& splats, const uint32_t* splats_begin,
-                    const uint32_t* splats_end, const SplatShading& shading,
-                    const PixelRect& rect, const PixelRect& window, const Vec4f& background,
-                    ABufferComposite method, const MixedOrderSettings& settings,
-                    size_t max_fragment_bytes, TileABufferWorkspace& workspace,
-                    ImageRGBA& color, ImageFloat& depth) {
-  // The memory budget: halve the longer side while the fragments might not fit.
+void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_begin,
+                             const uint32_t* splats_end, const SplatShading& shading,
+                             const PixelRect& rect, const PixelRect& window,
+                             const Vec4f& background, ABufferComposite method,
+                             const MixedOrderSettings& settings, size_t max_fragment_bytes,
+                             TileABufferWorkspace& workspace, ImageRGBA& color,
+                             ImageFloat& depth) {
+  // The memory budget: halve the longer side while the fragments might not fit (a part is
+  // composited like a tile of its own).
   if (rect.width * rect.height > 1 &&
       fragment_bound(splats, splats_begin, splats_end, rect) * TileABuffer::kBytesPerFragment >
           max_fragment_bytes) {
@@ -67,8 +68,9 @@ void composite_rect(const SplatList& splats, const uint32_t* splats_begin,
       second.height = rect.height - first.height;
     }
     for (const PixelRect& part : {first, second})
-      composite_rect(splats, splats_begin, splats_end, shading, part, window, background, method,
-                     settings, max_fragment_bytes, workspace, color, depth);
+      composite_tile_a_buffer(splats, splats_begin, splats_end, shading, part, window,
+                              background, method, settings, max_fragment_bytes, workspace, color,
+                              depth);
     return;
   }
   TileABuffer& buffer = workspace.buffer;
@@ -87,18 +89,6 @@ void composite_rect(const SplatList& splats, const uint32_t* splats_begin,
       color.at(wx, wy) = pixel.color;
       depth.at(wx, wy) = pixel.depth;
     }
-}
-}  // namespace
-
-void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_begin,
-                             const uint32_t* splats_end, const SplatShading& shading,
-                             const PixelRect& tile, const PixelRect& window,
-                             const Vec4f& background, ABufferComposite method,
-                             const MixedOrderSettings& settings, size_t max_fragment_bytes,
-                             TileABufferWorkspace& workspace, ImageRGBA& color,
-                             ImageFloat& depth) {
-  composite_rect(splats, splats_begin, splats_end, shading, tile, window, background, method,
-                 settings, max_fragment_bytes, workspace, color, depth);
 }
 
 }  // namespace impasto
