@@ -36,6 +36,8 @@ add_library(impasto_oiio INTERFACE)
 target_include_directories(impasto_oiio INTERFACE ${OIIO_INCLUDE_DIR})
 target_link_libraries(impasto_oiio INTERFACE ${OIIO_LIBRARY} ${OIIO_UTIL_LIBRARY})
 find_package(glm REQUIRED)
+find_package(embree 3 REQUIRED)   # canvas/ and motion/ only
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(core)
 

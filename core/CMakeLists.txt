@@ -15,5 +15,6 @@ add_library(impasto_core
   render/frame_renderer.cpp
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(impasto_core PUBLIC glm::glm TBB::tbb TBB::tbbmalloc PRIVATE impasto_oiio)
+target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc
+                                   PRIVATE impasto_oiio embree)
 target_compile_options(impasto_core PRIVATE $<$<CONFIG:Release>:-O3>)
