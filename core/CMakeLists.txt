@@ -12,6 +12,7 @@ add_library(impasto_core
   composite/depth_offset.cpp
   composite/mixed_order.cpp
   composite/a_buffer.cpp
+  canvas/canvas_field.cpp
   render/frame_renderer.cpp
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
