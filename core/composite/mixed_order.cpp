@@ -51,8 +51,31 @@ class MixedOrderSolver {
   }
 
  private:
-  using Composite = MixedOrderWorkspace::Composite;
-  static constexpr Composite kIdentity{{0.0, 0.0, 0.0}, 1.0};  // (0, 0): no fragment
+  using Rgba = MixedOrderWorkspace::Rgba;
+  static constexpr Rgba kNoFragment{{0.0, 0.0}, {0.0, 0.0}};
+
+  static Rgba add(const Rgba& a, const Rgba& b) {
+    return {a.red_green + b.red_green, a.blue_alpha + b.blue_alpha};
+  }
+  static Rgba subtract(const Rgba& a, const Rgba& b) {
+    return {a.red_green - b.red_green, a.blue_alpha - b.blue_alpha};
+  }
+  // a + w b.
+  static Rgba add_scaled(const Rgba& a, double w, const Rgba& b) {
+    return {a.red_green + w * b.red_green, a.blue_alpha + w * b.blue_alpha};
+  }
+  // In the β form (c, β = 1 - α) of §2.2.1, (c1, β1) ⊕ (c2, β2) = (c1 + β1 c2, β1 β2): the
+  // top's colour with a zero transmittance lane, plus β1 times the bottom.
+  static Rgba over_in_beta_form(const Rgba& top, const Rgba& bottom) {
+    const double beta = top.blue_alpha[1];
+    return {top.red_green + beta * bottom.red_green,
+            Rgba::Pair{top.blue_alpha[0], 0.0} + beta * bottom.blue_alpha};
+  }
+  // (c, α) <-> (c, 1 - α).
+  static Rgba to_beta_form(const Rgba& value) {
+    return {value.red_green, Rgba::Pair{value.blue_alpha[0], 1.0 - value.blue_alpha[1]}};
+  }
+  static constexpr Rgba kEmptyLeaf{{0.0, 0.0}, {0.0, 1.0}};  // (0, β = 1): no fragment
 
   size_t input_index(size_t position) const { return size_t(ws_.depth_keys[position] & 0xffffffffu); }
   const MixedOrderFragment& at_depth(size_t position) const {
@@ -129,135 +152,110 @@ class MixedOrderSolver {
 
   // Leaf `rank` of the paint tree set to `value`, and the path to the root recomputed: every
   // node holds the composite of its children in reverse order, the right child (later
-  // strokes) on top, in the β form (c1, β1) ⊕ (c2, β2) = (c1 + β1 c2, β1 β2) of §2.2.1.
-  void set_leaf(size_t rank, const Composite& value) {
-    Composite* tree = ws_.tree.data();
+  // strokes) on top. Both children are read back from memory: choosing the sibling by the
+  // parity of the node on the path would mispredict half the time, and costs more.
+  void set_leaf(size_t rank, Rgba value) {
+    Rgba* tree = ws_.tree.data();
     size_t node = leaf_count_ + rank;
     tree[node] = value;
-    for (node >>= 1; node != 0; node >>= 1) {
-      const Composite& left = tree[2 * node];
-      const Composite& right = tree[2 * node + 1];
-      Composite& parent = tree[node];
-      for (int c = 0; c < 3; ++c) parent.color[c] = right.color[c] + right.transmittance * left.color[c];
-      parent.transmittance = right.transmittance * left.transmittance;
-    }
+    for (node >>= 1; node != 0; node >>= 1)
+      tree[node] = over_in_beta_form(tree[2 * node + 1], tree[2 * node]);
   }
 
-  // (c'_i, α'_i) of §2.2.5 for every kept fragment. A sweep over the events z_i ± d/2 (where
-  // fragment i enters and leaves the S window) and z_i ± γd/2 (where fragment i's box filter
-  // opens and closes): between two consecutive events S and the set of open box filters are
-  // constant, the open ones the depth-order positions [closed, opened). The sub-interval's
-  // S × length / (γd) is added to the difference Δ_closed and subtracted from Δ_opened, and a
-  // prefix sum over the differences gives the integrals (at most 4n sub-intervals, O(1) each).
+  // γd (c'_i, α'_i) of §2.2.5 for every kept fragment. A sweep over the events z_i ± d/2
+  // (where fragment i enters and leaves the S window) and z_i ± γd/2 (where fragment i's box
+  // filter opens and closes): between two consecutive events S is constant, so the integral
+  // of S from the first event grows by S × length, and fragment i's box integral is the
+  // integral where its box closes minus the integral where it opens. At most 4n
+  // sub-intervals, O(1) each, plus an O(log n) tree update per entering or leaving fragment.
   template <bool PaintOrderTree>
   void integrate_replacement_colors() {
     const size_t n = reach_;
-    auto& deltas = ws_.integral_deltas;
-    deltas.assign(4 * (n + 1), 0.0);
     if (n == 0) return;
     if (PaintOrderTree) {
       leaf_count_ = 1;
       while (leaf_count_ < n) leaf_count_ *= 2;
-      // Nodes not yet used are the identity (0, 1); the sweep removes every fragment it
-      // inserts, which leaves the whole tree the identity again for the next pixel.
-      if (ws_.tree.size() < 2 * leaf_count_)
-        ws_.tree.resize(2 * leaf_count_, kIdentity);
+      // Nodes not yet used hold no fragment; the sweep removes every fragment it inserts,
+      // which leaves the whole tree empty again for the next pixel.
+      if (ws_.tree.size() < 2 * leaf_count_) ws_.tree.resize(2 * leaf_count_, kEmptyLeaf);
     }
     const double half_window = settings_.paint_order_window / 2.0;
-    const double box_width = settings_.smoothing * settings_.paint_order_window;
-    const double half_box = box_width / 2.0;
+    const double half_box = settings_.smoothing * settings_.paint_order_window / 2.0;
     // The four event positions of every fragment, in depth order, relative to the nearest
-    // fragment (in double: full precision), and the leaf values of the paint tree.
+    // fragment (in double: full precision), and its (c_i, α_i).
     const double origin = double(at_depth(0).depth);
     auto& events = ws_.events;
+    auto& fragment_rgba = ws_.fragment_rgba;
+    auto& box_integrals = ws_.box_integrals;
     events.resize(n + 1);
+    fragment_rgba.resize(n);
+    box_integrals.resize(n);
     for (size_t p = 0; p < n; ++p) {
       const MixedOrderFragment& f = at_depth(p);
       const double z = double(f.depth) - origin;
-      events[p] = {z - half_window, z - half_box, z + half_box, z + half_window,
-                   {{double(f.color.x), double(f.color.y), double(f.color.z)},
-                    1.0 - double(f.alpha)},
-                   double(f.alpha)};
+      events[p] = {z - half_window, z - half_box, z + half_box, z + half_window};
+      fragment_rgba[p] = Rgba{Rgba::Pair{double(f.color.x), double(f.color.y)},
+                              Rgba::Pair{double(f.color.z), double(f.alpha)}};
     }
     constexpr double kBeyond = std::numeric_limits<double>::infinity();
     // A sentinel after the last fragment, whose events never come.
-    events[n].enter = events[n].open = events[n].close = events[n].exit = kBeyond;
+    events[n] = {kBeyond, kBeyond, kBeyond, kBeyond};
     size_t entered = 0, exited = 0, opened = 0, closed = 0;
-    double sum[4] = {0.0, 0.0, 0.0, 0.0};  // the depth-only S: Σ (c_i, α_i) in the window
+    Rgba s = kNoFragment;         // S on the current sub-interval
+    Rgba integral = kNoFragment;  // ∫ S from the first event to `position`
     double position = events[0].enter;
     while (closed < n) {
       // The next event; since γ <= 1 each fragment's events come in the order enter, open,
       // close, exit, and every sequence is in depth order.
       const double next = std::min(std::min(events[entered].enter, events[opened].open),
                                    std::min(events[closed].close, events[exited].exit));
-      if (opened > closed && next > position) {
-        double s[4];
-        if (PaintOrderTree) {
-          const Composite& root = ws_.tree[1];
-          s[0] = root.color[0], s[1] = root.color[1], s[2] = root.color[2];
-          s[3] = 1.0 - root.transmittance;
-        } else {
-          std::copy(sum, sum + 4, s);
-        }
-        const double weight = (next - position) / box_width;
-        double* add = &deltas[4 * closed];
-        double* subtract = &deltas[4 * opened];
-        for (int c = 0; c < 4; ++c) {
-          add[c] += weight * s[c];
-          subtract[c] -= weight * s[c];
-        }
-      }
+      integral = add_scaled(integral, next - position, s);
       position = next;
       for (; events[entered].enter <= position; ++entered) {
         if (PaintOrderTree)
-          set_leaf(ws_.rank[entered], events[entered].leaf);
+          set_leaf(ws_.rank[entered], to_beta_form(fragment_rgba[entered]));
         else
-          add_to_sum(sum, events[entered], 1.0);
+          s = add(s, fragment_rgba[entered]);
       }
       for (; events[exited].exit <= position; ++exited) {
         if (PaintOrderTree)
-          set_leaf(ws_.rank[exited], kIdentity);
+          set_leaf(ws_.rank[exited], kEmptyLeaf);
         else
-          add_to_sum(sum, events[exited], -1.0);
+          s = subtract(s, fragment_rgba[exited]);
       }
-      while (events[opened].open <= position) ++opened;
-      while (events[closed].close <= position) ++closed;
+      for (; events[opened].open <= position; ++opened) box_integrals[opened] = integral;
+      for (; events[closed].close <= position; ++closed)
+        box_integrals[closed] = subtract(integral, box_integrals[closed]);
+      if (PaintOrderTree) s = to_beta_form(ws_.tree[1]);
     }
-    // The fragments still in the S window leave it, restoring the identity tree.
+    // The fragments still in the S window leave it, emptying the tree.
     if (PaintOrderTree)
-      for (; exited < entered; ++exited) set_leaf(ws_.rank[exited], kIdentity);
-    // Prefix sum: the differences become the integrals (c'_i, α'_i).
-    for (size_t p = 1; p < n; ++p)
-      for (int c = 0; c < 4; ++c) deltas[4 * p + c] += deltas[4 * (p - 1) + c];
-  }
-
-  // Σ (c_i, α_i) += sign (c_i, α_i).
-  static void add_to_sum(double* sum, const MixedOrderWorkspace::Events& fragment, double sign) {
-    for (int c = 0; c < 3; ++c) sum[c] += sign * fragment.leaf.color[c];
-    sum[3] += sign * fragment.alpha;
+      for (; exited < entered; ++exited) set_leaf(ws_.rank[exited], kEmptyLeaf);
   }
 
   // C = (c''_1, α_1) ⊕ ... ⊕ (c''_n, α_n) in depth order, c''_i = c'_i α_i / α'_i, over the
   // background; the Depth pass where the alpha reaches kMixedOrderVisibleAlpha.
   MixedOrderPixel composite_in_depth_order(const Vec4f& background, float empty_depth) const {
-    const auto& integrals = ws_.integral_deltas;
-    double color[3] = {0.0, 0.0, 0.0};
+    Rgba::Pair red_green{0.0, 0.0};
+    double blue = 0.0;
     double transmittance = 1.0;
     MixedOrderPixel pixel;
     pixel.depth = empty_depth;
     constexpr double kVisibleTransmittance = 1.0 - double(kMixedOrderVisibleAlpha);
     for (size_t p = 0; p < reach_; ++p) {
       const MixedOrderFragment& f = at_depth(p);
-      const double* integral = &integrals[4 * p];
+      const Rgba& integral = ws_.box_integrals[p];  // γd (c'_i, α'_i)
       // α'_i >= α_i > 0 in exact arithmetic (fragment i is in the S window over its own box).
-      const double scale = integral[3] > 0.0 ? double(f.alpha) / integral[3] : 0.0;
+      const double scale = integral.blue_alpha[1] > 0.0 ? double(f.alpha) / integral.blue_alpha[1] : 0.0;
       const double weight = transmittance * scale;
-      for (int c = 0; c < 3; ++c) color[c] += weight * integral[c];
+      red_green += weight * integral.red_green;
+      blue += weight * integral.blue_alpha[0];
       const double before = transmittance;
       transmittance *= 1.0 - double(f.alpha);
       if (before > kVisibleTransmittance && transmittance <= kVisibleTransmittance)
         pixel.depth = f.depth;
     }
+    const double color[3] = {red_green[0], red_green[1], blue};
     // In double: 1 - T in float would lose the alpha of nearly transparent pixels.
     const double t = transmittance;
     pixel.color = Vec4f(float(color[0] + t * background.x), float(color[1] + t * background.y),

@@ -64,28 +64,27 @@ class MixedOrderWorkspace {
 
  private:
   friend class MixedOrderSolver;
-  // (c, β = 1 - α) in the β form of §2.2.1: (c1, β1) ⊕ (c2, β2) = (c1 + β1 c2, β1 β2). In
-  // double: a float β cannot hold 1 - α for α below 6e-8, and c / α of nearly transparent
-  // paint would come apart.
-  struct Composite {
-    double color[3];
-    double transmittance;
+  // Premultiplied (r, g, b, α), or (r, g, b, β = 1 - α) in the tree, in double, as two
+  // SSE-sized vectors so that the over operator is one multiply-add per lane. In double: c / α
+  // of nearly transparent paint would come apart in float.
+  struct Rgba {
+    typedef double Pair __attribute__((vector_size(16)));
+    Pair red_green;
+    Pair blue_alpha;
   };
   FrameVector<uint64_t> depth_keys;       // depth bits << 32 | input index, sorted: depth order
   FrameVector<uint64_t> paint_keys;       // stroke number << 32 | input index, sorted
   FrameVector<uint32_t> rank_by_input;    // per input index: rank in paint order
   FrameVector<uint32_t> rank;             // per depth-order position: leaf of the paint tree
   // Per depth-order position: where the fragment enters the S window, its box filter opens
-  // and closes, and it leaves the window (depths relative to the nearest fragment), and its
-  // leaf value in the paint tree, and its alpha.
+  // and closes, and it leaves the window (depths relative to the nearest fragment).
   struct Events {
     double enter, open, close, exit;
-    Composite leaf;
-    double alpha;
   };
   FrameVector<Events> events;
-  FrameVector<Composite> tree;            // complete binary tree over ranks, root at 1
-  FrameVector<double> integral_deltas;    // per depth-order position, (Δc', Δα') as 4 doubles
+  FrameVector<Rgba> fragment_rgba;        // per depth-order position: (c_i, α_i)
+  FrameVector<Rgba> tree;                 // binary tree over ranks in the β form, root at 1
+  FrameVector<Rgba> box_integrals;        // per depth-order position: γd (c'_i, α'_i)
 };
 
 // C(f_1, ..., f_n) of §2.2.5 for `count` fragments of one pixel, in any order: the paint order
