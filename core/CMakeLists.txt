@@ -12,6 +12,7 @@ add_library(impasto_core
   composite/depth_offset.cpp
   composite/mixed_order.cpp
   composite/a_buffer.cpp
+  composite/layer_opacity.cpp
   canvas/canvas_field.cpp
   render/frame_renderer.cpp
 )

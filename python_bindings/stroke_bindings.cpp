@@ -36,7 +36,7 @@ Strokes make_strokes(const Array<float>& position, const Array<float>& world_rad
                      const Array<uint32_t>& seed, const Array<int32_t>& brush,
                      const Array<float>& pressure_width, const Array<float>& pressure_flow,
                      const Array<float>& jitter_rotation, const Array<float>& jitter_flow,
-                     const Array<float>& jitter_width) {
+                     const Array<float>& jitter_width, std::optional<Array<float>> opacity) {
   Strokes s;
   s.position = to_vector<Vec3f, 3>(position, "position");
   s.world_radius = scalars(world_radius, "world_radius");
@@ -55,6 +55,7 @@ Strokes make_strokes(const Array<float>& position, const Array<float>& world_rad
   s.jitter_rotation = scalars(jitter_rotation, "jitter_rotation");
   s.jitter_flow = scalars(jitter_flow, "jitter_flow");
   s.jitter_width = scalars(jitter_width, "jitter_width");
+  s.opacity = opacity ? scalars(*opacity, "opacity") : std::vector<float>(s.color.size(), 1.0f);
   return s;
 }
 
@@ -67,10 +68,16 @@ void bind_stroke(py::module_& m) {
            py::arg("color"), py::arg("width_px"), py::arg("spacing"), py::arg("flow"),
            py::arg("stroke_number"), py::arg("seed"), py::arg("brush"),
            py::arg("pressure_width"), py::arg("pressure_flow"), py::arg("jitter_rotation"),
-           py::arg("jitter_flow"), py::arg("jitter_width"))
+           py::arg("jitter_flow"), py::arg("jitter_width"), py::arg("opacity") = py::none(),
+           "Per-point and per-stroke arrays; `opacity` (per stroke, the opacity of its layer, "
+           "Eq. 4.2) defaults to 1.")
       .def(py::init<>(), "No strokes.")
       .def_property_readonly("stroke_count", &Strokes::stroke_count)
       .def_property_readonly("point_count", &Strokes::point_count)
+      .def_property_readonly(
+          "opacity",
+          [](const Strokes& s) { return Array<float>(py::ssize_t(s.opacity.size()), s.opacity.data()); },
+          "Per stroke: the opacity of its layer (a copy).")
       .def("append", &Strokes::append, py::arg("other"), "Appends the strokes of another set.")
       .def(
           "validate",

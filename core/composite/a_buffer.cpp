@@ -1,15 +1,17 @@
 #include "composite/a_buffer.h"
 
 #include <algorithm>
+#include <cstring>
 
 namespace impasto {
 
 void TileABuffer::fill(const SplatList& splats, const uint32_t* splats_begin,
                        const uint32_t* splats_end, const SplatShading& shading,
-                       const PixelRect& rect) {
+                       const PixelRect& rect, const uint16_t* stroke_pass_count) {
   rect_ = rect;
   arrivals_.clear();
   arrival_pixels_.clear();
+  arrival_pass_counts_.clear();
   // Room for the bound at once: the buffers never grow past it by doubling.
   const size_t bound = fragment_bound(splats, splats_begin, splats_end, rect);
   arrivals_.reserve(bound);
@@ -20,6 +22,8 @@ void TileABuffer::fill(const SplatList& splats, const uint32_t* splats_begin,
       arrivals_.push_back({splat.color * alpha, alpha, splat.depth, splat.stroke_number});
       arrival_pixels_.push_back(uint32_t(pixel(x - rect.x0, y - rect.y0)));
     });
+    if (stroke_pass_count)
+      arrival_pass_counts_.resize(arrivals_.size(), stroke_pass_count[splat.stroke]);
   }
   // A stable counting sort by pixel: count, prefix-sum into start offsets, scatter (each
   // pixel's offset then points at its end), and shift the offsets back to the starts.
@@ -28,7 +32,12 @@ void TileABuffer::fill(const SplatList& splats, const uint32_t* splats_begin,
   for (const uint32_t p : arrival_pixels_) ++first_[p + 1];
   for (size_t p = 1; p <= pixels; ++p) first_[p] += first_[p - 1];
   fragments_.resize(arrivals_.size());
-  for (size_t k = 0; k < arrivals_.size(); ++k) fragments_[first_[arrival_pixels_[k]]++] = arrivals_[k];
+  pass_counts_.resize(arrival_pass_counts_.size());
+  for (size_t k = 0; k < arrivals_.size(); ++k) {
+    const size_t slot = first_[arrival_pixels_[k]]++;
+    fragments_[slot] = arrivals_[k];
+    if (stroke_pass_count) pass_counts_[slot] = arrival_pass_counts_[k];
+  }
   for (size_t p = pixels; p > 0; --p) first_[p] = first_[p - 1];
   first_[0] = 0;
 }
@@ -45,13 +54,97 @@ size_t fragment_bound(const SplatList& splats, const uint32_t* splats_begin,
   return bound;
 }
 
+namespace {
+
+uint32_t sortable_bits(float value) {
+  uint32_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
+}
+
+// The depth offset method on one pixel's fragments: sorted by offset depth z - c s (Eq. 2.3),
+// ties in array order, and composited front to back until the transmittance falls below
+// kOpaqueTransmittance, as composite_tile_front_to_back does with whole splats.
+MixedOrderPixel depth_offset_composite(const MixedOrderFragment* fragments, size_t count,
+                                       double offset_per_stroke, FrameVector<uint64_t>& keys,
+                                       const Vec4f& background) {
+  keys.clear();
+  for (size_t i = 0; i < count; ++i) {
+    const float offset_depth =
+        float(double(fragments[i].depth) - offset_per_stroke * double(fragments[i].stroke_number));
+    keys.push_back(uint64_t(sortable_bits(offset_depth)) << 32 | uint64_t(i));
+  }
+  std::sort(keys.begin(), keys.end());
+  Vec3f rgb(0.0f);
+  float transmittance = 1.0f;
+  MixedOrderPixel pixel;
+  pixel.depth = kEmptyDepth;
+  constexpr float kVisibleTransmittance = 1.0f - kMixedOrderVisibleAlpha;
+  for (const uint64_t key : keys) {
+    const MixedOrderFragment& f = fragments[key & 0xffffffffu];
+    rgb += transmittance * f.color;
+    const float before = transmittance;
+    transmittance *= 1.0f - f.alpha;
+    if (before > kVisibleTransmittance && transmittance <= kVisibleTransmittance)
+      pixel.depth = f.depth;
+    if (transmittance < kOpaqueTransmittance) break;
+  }
+  pixel.color = Vec4f(rgb + transmittance * Vec3f(background), (1.0f - transmittance) +
+                                                                    transmittance * background.w);
+  return pixel;
+}
+
+MixedOrderPixel composite_pixel(const MixedOrderFragment* fragments, size_t count,
+                                const PixelCompositing& compositing,
+                                TileABufferWorkspace& workspace, const Vec4f& background) {
+  switch (compositing.method) {
+    case ABufferComposite::MixedOrder:
+      return mixed_order_composite(fragments, count, compositing.mixed_order, workspace.pixel,
+                                   background, kEmptyDepth);
+    case ABufferComposite::DepthOnly:
+      return depth_only_composite(fragments, count, compositing.mixed_order, workspace.pixel,
+                                  background, kEmptyDepth);
+    case ABufferComposite::DepthOffset:
+      break;
+  }
+  return depth_offset_composite(fragments, count, compositing.depth_offset_per_stroke,
+                                workspace.offset_keys, background);
+}
+
+// Eq. 4.2 on one pixel: pass i composites the fragments of the strokes in more than i passes
+// (fragments keep their order, so paint ranks stay array indices), the passes add up with
+// their weights, and the background goes under the sum.
+MixedOrderPixel composite_pixel_in_passes(const MixedOrderFragment* fragments,
+                                          const uint16_t* pass_counts, size_t count,
+                                          const PixelCompositing& compositing,
+                                          TileABufferWorkspace& workspace,
+                                          const Vec4f& background) {
+  const OpacityPasses& passes = *compositing.opacity_passes;
+  MixedOrderPixel sum;
+  sum.depth = kEmptyDepth;
+  auto& selected = workspace.pass_fragments;
+  for (int pass = 0; pass < passes.pass_count(); ++pass) {
+    selected.clear();
+    for (size_t i = 0; i < count; ++i)
+      if (pass_counts[i] > pass) selected.push_back(fragments[i]);
+    if (selected.empty()) break;  // later passes hold fewer strokes still
+    const MixedOrderPixel composite =
+        composite_pixel(selected.data(), selected.size(), compositing, workspace, Vec4f(0.0f));
+    sum.color += passes.weights[size_t(pass)] * composite.color;
+    if (pass == 0) sum.depth = composite.depth;
+  }
+  sum.color += (1.0f - sum.color.w) * background;
+  return sum;
+}
+
+}  // namespace
+
 void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_begin,
                              const uint32_t* splats_end, const SplatShading& shading,
                              const PixelRect& rect, const PixelRect& window,
-                             const Vec4f& background, ABufferComposite method,
-                             const MixedOrderSettings& settings, size_t max_fragment_bytes,
-                             TileABufferWorkspace& workspace, ImageRGBA& color,
-                             ImageFloat& depth) {
+                             const Vec4f& background, const PixelCompositing& compositing,
+                             size_t max_fragment_bytes, TileABufferWorkspace& workspace,
+                             ImageRGBA& color, ImageFloat& depth) {
   // The memory budget: halve the longer side while the fragments might not fit (a part is
   // composited like a tile of its own).
   if (rect.width * rect.height > 1 &&
@@ -69,22 +162,23 @@ void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_beg
     }
     for (const PixelRect& part : {first, second})
       composite_tile_a_buffer(splats, splats_begin, splats_end, shading, part, window,
-                              background, method, settings, max_fragment_bytes, workspace, color,
+                              background, compositing, max_fragment_bytes, workspace, color,
                               depth);
     return;
   }
+  const OpacityPasses* passes = compositing.opacity_passes;
+  const bool in_passes = passes && !passes->single_opaque_pass();
   TileABuffer& buffer = workspace.buffer;
-  buffer.fill(splats, splats_begin, splats_end, shading, rect);
+  buffer.fill(splats, splats_begin, splats_end, shading, rect,
+              in_passes ? passes->stroke_pass_count.data() : nullptr);
   for (int y = 0; y < rect.height; ++y)
     for (int x = 0; x < rect.width; ++x) {
       const MixedOrderFragment* fragments = buffer.pixel_begin(x, y);
       const size_t count = buffer.pixel_count(x, y);
       const MixedOrderPixel pixel =
-          method == ABufferComposite::MixedOrder
-              ? mixed_order_composite(fragments, count, settings, workspace.pixel, background,
-                                      kEmptyDepth)
-              : depth_only_composite(fragments, count, settings, workspace.pixel, background,
-                                     kEmptyDepth);
+          in_passes ? composite_pixel_in_passes(fragments, buffer.pixel_pass_counts(x, y), count,
+                                                compositing, workspace, background)
+                    : composite_pixel(fragments, count, compositing, workspace, background);
       const int wx = rect.x0 + x - window.x0, wy = rect.y0 + y - window.y0;
       color.at(wx, wy) = pixel.color;
       depth.at(wx, wy) = pixel.depth;

@@ -7,6 +7,7 @@
 #include "base/frame_memory.h"
 #include "base/image.h"
 #include "base/tiles.h"
+#include "composite/layer_opacity.h"
 #include "composite/mixed_order.h"
 #include "composite/splat_rasterizer.h"
 
@@ -19,9 +20,12 @@ class TileABuffer {
  public:
   // Rasterises the splats [splats_begin, splats_end) (indices into `splats`, in the order
   // their fragments should arrive) over the pixels of `rect` (full-frame pixels). Buffers
-  // grow to at most fragment_bound(...) fragments and are kept for the next fill.
+  // grow to at most fragment_bound(...) fragments and are kept for the next fill. With
+  // `stroke_pass_count` (OpacityPasses::stroke_pass_count, indexed by Splat::stroke) every
+  // fragment also keeps the number of opacity passes its stroke takes part in.
   void fill(const SplatList& splats, const uint32_t* splats_begin, const uint32_t* splats_end,
-            const SplatShading& shading, const PixelRect& rect);
+            const SplatShading& shading, const PixelRect& rect,
+            const uint16_t* stroke_pass_count = nullptr);
 
   const PixelRect& rect() const { return rect_; }
   size_t fragment_count() const { return fragments_.size(); }
@@ -33,10 +37,16 @@ class TileABuffer {
     const size_t i = pixel(x, y);
     return size_t(first_[i + 1] - first_[i]);
   }
+  // The opacity pass counts of pixel (x, y)'s fragments, same order (filled with
+  // stroke_pass_count only).
+  const uint16_t* pixel_pass_counts(int x, int y) const {
+    return pass_counts_.data() + first_[pixel(x, y)];
+  }
 
-  // Bytes a fragment occupies while the buffer fills (arrival list, pixel index, grouped copy).
+  // Bytes a fragment occupies while the buffer fills (arrival list, pixel index, grouped
+  // copy, pass counts).
   static constexpr size_t kBytesPerFragment =
-      2 * sizeof(MixedOrderFragment) + sizeof(uint32_t);
+      2 * sizeof(MixedOrderFragment) + sizeof(uint32_t) + 2 * sizeof(uint16_t);
 
  private:
   size_t pixel(int x, int y) const { return size_t(y) * size_t(rect_.width) + size_t(x); }
@@ -45,6 +55,8 @@ class TileABuffer {
   FrameVector<uint32_t> arrival_pixels_;      // rect pixel of each arrival
   FrameVector<uint32_t> first_;               // pixel p's fragments: [first[p], first[p + 1])
   FrameVector<MixedOrderFragment> fragments_; // grouped by pixel, arrival order kept
+  FrameVector<uint16_t> arrival_pass_counts_; // opacity pass count of each arrival
+  FrameVector<uint16_t> pass_counts_;         // grouped like fragments_
 };
 
 // An upper bound of the fragments that the splats [splats_begin, splats_end) produce in
@@ -56,23 +68,39 @@ size_t fragment_bound(const SplatList& splats, const uint32_t* splats_begin,
 struct TileABufferWorkspace {
   TileABuffer buffer;
   MixedOrderWorkspace pixel;
+  FrameVector<MixedOrderFragment> pass_fragments;  // one opacity pass's fragments of a pixel
+  FrameVector<uint64_t> offset_keys;               // DepthOffset: offset depth | index
 };
 
-enum class ABufferComposite { MixedOrder, DepthOnly };
+// MixedOrder: mixed_order_composite (§2.2.5). DepthOnly: depth_only_composite.
+// DepthOffset: the fragments of a pixel sorted by offset depth z - c s (Eq. 2.3) and
+// composited front to back, as composite_tile_front_to_back does with whole splats.
+enum class ABufferComposite { MixedOrder, DepthOnly, DepthOffset };
+
+// How composite_tile_a_buffer composites each pixel.
+struct PixelCompositing {
+  ABufferComposite method = ABufferComposite::MixedOrder;
+  MixedOrderSettings mixed_order;         // MixedOrder and DepthOnly
+  double depth_offset_per_stroke = 1e-5;  // DepthOffset: c of Eq. 2.3, scene units
+  // The passes of Eq. 4.2 for the strokes' layer opacities, indexed by Splat::stroke; nullptr
+  // when every stroke is opaque (one pass).
+  const OpacityPasses* opacity_passes = nullptr;
+};
 
 // Composites the pixels of `tile` from their A-buffer: the splats [splats_begin, splats_end)
-// in paint order (stroke number, then stamping order), each pixel by mixed_order_composite or
-// depth_only_composite with `settings`, over `background` (premultiplied RGBA). `color` and
-// `depth` cover `window` (full-frame rect); depth is the Depth pass of
-// composite_tile_front_to_back (kEmptyDepth where the alpha never reaches 1/255). A tile
-// whose fragments could exceed `max_fragment_bytes` (fragment_bound x
-// TileABuffer::kBytesPerFragment) is split in halves until they fit or a part is one pixel.
+// in paint order (stroke number, then stamping order), each pixel as `compositing` says, over
+// `background` (premultiplied RGBA). With opacity passes, each pass composites the fragments
+// of its strokes and the passes add up with their weights (Eq. 4.2) before the background
+// goes under. `color` and `depth` cover `window` (full-frame rect); depth is the Depth pass of
+// composite_tile_front_to_back (kEmptyDepth where the alpha never reaches 1/255), taken from
+// the pass of all visible strokes. A tile whose fragments could exceed `max_fragment_bytes`
+// (fragment_bound x TileABuffer::kBytesPerFragment) is split in halves until they fit or a
+// part is one pixel.
 void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_begin,
                              const uint32_t* splats_end, const SplatShading& shading,
                              const PixelRect& tile, const PixelRect& window,
-                             const Vec4f& background, ABufferComposite method,
-                             const MixedOrderSettings& settings, size_t max_fragment_bytes,
-                             TileABufferWorkspace& workspace, ImageRGBA& color,
-                             ImageFloat& depth);
+                             const Vec4f& background, const PixelCompositing& compositing,
+                             size_t max_fragment_bytes, TileABufferWorkspace& workspace,
+                             ImageRGBA& color, ImageFloat& depth);
 
 }  // namespace impasto

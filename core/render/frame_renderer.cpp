@@ -7,6 +7,7 @@
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <atomic>
@@ -85,12 +86,17 @@ void FrameRenderer::prepare() {
   stamping.canvas_texture = canvas_texture_.has_value();
   stamping.canvas_fades = settings_.canvas_fades;
   stamped_ = stamp_strokes(strokes_, camera_, stamping);
+  opacity_passes_ = layer_opacity_passes(strokes_.opacity);
   // Depth offset composites the tile's splats in offset-depth order; the A-buffer methods
   // fill every pixel in paint order, so a fragment's index in its pixel is its paint rank.
-  const FrameVector<uint32_t> order =
+  FrameVector<uint32_t> order =
       settings_.method == CompositeMethod::DepthOffset
           ? depth_offset_order(stamped_.splats, settings_.depth_offset_per_stroke)
           : paint_order(stamped_.splats);
+  // Splats of layers with opacity 0 are not drawn.
+  order.erase(std::remove_if(order.begin(), order.end(),
+                             [&](uint32_t i) { return !opacity_passes_.visible(stamped_.splats[i].stroke); }),
+              order.end());
   tile_bins_ = bin_splats_to_tiles(stamped_.splats, order, grid_);
   prepared_ = true;
 }
@@ -122,19 +128,28 @@ size_t FrameRenderer::tile_fragment_bytes() const {
   return std::max<size_t>(1, settings_.fragment_memory_budget / threads);
 }
 
+bool FrameRenderer::composites_from_a_buffer() const {
+  return settings_.method != CompositeMethod::DepthOffset ||
+         !opacity_passes_.single_opaque_pass();
+}
+
 void FrameRenderer::render_tile(int index, const SplatShading& shading) {
-  if (settings_.method == CompositeMethod::DepthOffset) {
+  if (!composites_from_a_buffer()) {
     composite_tile_front_to_back(stamped_.splats, tile_bins_.begin(index),
                                  tile_bins_.end(index), shading, grid_.tile(index),
                                  grid_.window(), settings_.background, color_, depth_);
     return;
   }
-  const ABufferComposite method = settings_.method == CompositeMethod::MixedOrder
-                                      ? ABufferComposite::MixedOrder
-                                      : ABufferComposite::DepthOnly;
+  PixelCompositing compositing;
+  compositing.method = settings_.method == CompositeMethod::MixedOrder ? ABufferComposite::MixedOrder
+                       : settings_.method == CompositeMethod::DepthOnly ? ABufferComposite::DepthOnly
+                                                                        : ABufferComposite::DepthOffset;
+  compositing.mixed_order = mixed_order_settings(settings_);
+  compositing.depth_offset_per_stroke = settings_.depth_offset_per_stroke;
+  compositing.opacity_passes = &opacity_passes_;
   composite_tile_a_buffer(stamped_.splats, tile_bins_.begin(index), tile_bins_.end(index),
                           shading, grid_.tile(index), grid_.window(), settings_.background,
-                          method, mixed_order_settings(settings_), tile_fragment_bytes(),
+                          compositing, tile_fragment_bytes(),
                           a_buffer_workspaces_->per_thread.local(), color_, depth_);
 }
 

@@ -5,6 +5,7 @@
 #include "base/camera.h"
 #include "base/image.h"
 #include "base/tiles.h"
+#include "composite/layer_opacity.h"
 #include "composite/splat_rasterizer.h"
 #include "stroke/brush.h"
 #include "stroke/canvas_texture.h"
@@ -19,7 +20,8 @@
 
 namespace impasto {
 
-// DepthOffset: splats sorted by offset depth (Eq. 2.3) and composited front to back.
+// DepthOffset: splats sorted by offset depth (Eq. 2.3) and composited front to back (per
+// pixel from tile A-buffers when layers with opacity below 1 need the passes of Eq. 4.2).
 // MixedOrder: per-pixel mixed-order compositing (§2.2.5) from tile A-buffers.
 // DepthOnly: its depth-only variant (S a plain sum, stroke order ignored).
 enum class CompositeMethod { DepthOffset, MixedOrder, DepthOnly };
@@ -81,6 +83,7 @@ class FrameRenderer {
   SplatShading tile_shading() const;
   void render_tile(int index, const SplatShading& shading);
   size_t tile_fragment_bytes() const;
+  bool composites_from_a_buffer() const;
 
   Camera camera_;
   Strokes strokes_;
@@ -90,6 +93,7 @@ class FrameRenderer {
   TileGrid grid_;
   bool prepared_ = false;
   StampedStrokes stamped_;
+  OpacityPasses opacity_passes_;
   TileBins tile_bins_;
   ImageRGBA color_;
   ImageFloat depth_;

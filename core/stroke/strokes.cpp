@@ -37,6 +37,7 @@ void Strokes::append(const Strokes& other) {
   append_vector(jitter_rotation, other.jitter_rotation);
   append_vector(jitter_flow, other.jitter_flow);
   append_vector(jitter_width, other.jitter_width);
+  append_vector(opacity, other.opacity);
 }
 
 void validate_strokes(const Strokes& s, int brush_count) {
@@ -52,7 +53,8 @@ void validate_strokes(const Strokes& s, int brush_count) {
   for (const size_t n : {s.color.size(), s.width_px.size(), s.spacing.size(), s.flow.size(),
                          s.stroke_number.size(), s.seed.size(), s.brush.size(),
                          s.pressure_width.size(), s.pressure_flow.size(),
-                         s.jitter_rotation.size(), s.jitter_flow.size(), s.jitter_width.size()})
+                         s.jitter_rotation.size(), s.jitter_flow.size(), s.jitter_width.size(),
+                         s.opacity.size()})
     if (n != strokes)
       fail("per-stroke arrays must have one entry per stroke (" + std::to_string(strokes) + ")");
   if (s.stroke_start.front() != 0 || size_t(s.stroke_start.back()) != points)
@@ -75,6 +77,8 @@ void validate_strokes(const Strokes& s, int brush_count) {
                           s.jitter_width[k]})
       if (!std::isfinite(a) || a < 0.0f || a > 1.0f)
         fail(at_stroke(stroke) + " has a pressure or jitter amount outside [0, 1]");
+    if (!(s.opacity[k] >= 0.0f && s.opacity[k] <= 1.0f))
+      fail(at_stroke(stroke) + " has a layer opacity outside [0, 1]");
     if (!std::isfinite(s.jitter_rotation[k]))
       fail(at_stroke(stroke) + " has a non-finite rotation jitter");
     for (int i = s.stroke_start[k]; i < s.stroke_start[k + 1]; ++i) {

@@ -37,6 +37,10 @@ struct Strokes {
   std::vector<float> jitter_rotation; // rotation jitter amplitude, radians
   std::vector<float> jitter_flow;     // flow jitter amplitude, fraction of flow in [0, 1]
   std::vector<float> jitter_width;    // width jitter amplitude, fraction of width in [0, 1]
+  // The opacity of the stroke's layer in [0, 1] (§4.4.1): applied after compositing by the
+  // passes of Eq. 4.2, so overlapping strokes of one layer do not show through each other
+  // (flow is the per-splat alpha). 0 hides the stroke.
+  std::vector<float> opacity;
 
   int stroke_count() const { return stroke_start.empty() ? 0 : int(stroke_start.size()) - 1; }
   int point_count() const { return int(position.size()); }

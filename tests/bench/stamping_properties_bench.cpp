@@ -48,6 +48,7 @@ Strokes one_stroke(const std::vector<Vec3>& points, float world_radius) {
   s.brush = {0};
   s.pressure_width = s.pressure_flow = {0.0f};
   s.jitter_rotation = s.jitter_flow = s.jitter_width = {0.0f};
+  s.opacity = {1.0f};
   return s;
 }
 
@@ -110,12 +111,18 @@ int main() {
   const HashRng rng(3, 3);
   double max_error = 0.0;
   uint64_t n = 0;
+  // One draw per statement: the arguments of a call are evaluated in no fixed order.
+  const auto uniform = [&] { return rng.uniform(n++); };
+  const auto symmetric = [&] { return rng.symmetric(n++); };
   for (int trial = 0; trial < 1000; ++trial) {
-    const std::complex<double> z = std::polar(0.2 + 3.0 * rng.uniform(n++), 6.283 * rng.uniform(n++));
-    const Vec2 shift(100.0 * rng.symmetric(n++), 100.0 * rng.symmetric(n++));
+    const double scale = 0.2 + 3.0 * uniform();
+    const std::complex<double> z = std::polar(scale, 6.283 * uniform());
+    const double shift_x = 100.0 * symmetric();
+    const Vec2 shift(shift_x, 100.0 * symmetric());
     std::vector<Vec2> current(8), reference(8);
     for (int i = 0; i < 8; ++i) {
-      current[i] = Vec2(500.0 * rng.uniform(n++), 500.0 * rng.uniform(n++));
+      const double x = 500.0 * uniform();
+      current[i] = Vec2(x, 500.0 * uniform());
       const std::complex<double> q = z * std::complex<double>(current[i].x, current[i].y);
       reference[i] = Vec2(q.real(), q.imag()) + shift;
     }

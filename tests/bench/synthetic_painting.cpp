@@ -54,6 +54,7 @@ SyntheticPainting make_portrait_scale_painting(int stroke_count, int width, int 
     s.jitter_rotation.push_back(0.0f);
     s.jitter_flow.push_back(0.0f);
     s.jitter_width.push_back(0.0f);
+    s.opacity.push_back(1.0f);
   }
   return painting;
 }

@@ -10,6 +10,8 @@ def test_methods_and_their_parameters_are_scene_settings(scene):
     settings = scene.impasto
     methods = settings.bl_rna.properties["method"].enum_items.keys()
     assert set(methods) == {"DEPTH_OFFSET", "MIXED_ORDER", "DEPTH_ONLY"}
+    assert settings.method == 'MIXED_ORDER'  # final renders composite in mixed order
+    assert settings.fragment_memory_budget_mib == 2048
     assert settings.paint_order_window == pytest.approx(0.05)
     assert settings.smoothing == pytest.approx(0.5)
     settings.smoothing = 2.0
@@ -23,6 +25,7 @@ def test_one_coloured_wall_renders_alike_with_every_method(scene, tmp_path, meth
     # One colour everywhere: the order cannot change the colour, only the early-outs differ.
     add_camera(scene)
     add_wall_of_strokes(scene)
+    scene.impasto.method = 'DEPTH_OFFSET'
     depth_offset = render_to(scene, str(tmp_path / "depth_offset.exr"))
     scene.impasto.method = method
     pixels = render_to(scene, str(tmp_path / f"{method}.exr"))

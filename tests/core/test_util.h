@@ -58,6 +58,7 @@ struct StrokeStyleParams {
   float jitter_rotation = 0.0f;
   float jitter_flow = 0.0f;
   float jitter_width = 0.0f;
+  float opacity = 1.0f;
 };
 
 // Appends one stroke through `points` with world radii `radii` (one per point, or a single
@@ -86,6 +87,7 @@ inline void add_stroke(Strokes& s, const std::vector<Vec3f>& points, std::vector
   s.jitter_rotation.push_back(style.jitter_rotation);
   s.jitter_flow.push_back(style.jitter_flow);
   s.jitter_width.push_back(style.jitter_width);
+  s.opacity.push_back(style.opacity);
 }
 
 // `count` random strokes of 2-6 points inside the box [lo, hi], colours and numbers random.

@@ -111,6 +111,9 @@ def _build_batch(context, region, region_view):
                            depth_offset_per_stroke=context.scene.impasto.depth_offset_per_stroke)
     if len(splats["radius"]) == 0:
         return None, None
+    # Layer opacity is composited exactly in final renders (Eq. 4.2); the preview shows it
+    # as flow.
+    splats["alpha"] = splats["alpha"] * np.asarray(gathered.strokes.opacity)[splats["stroke"]]
     position, uv, color_alpha, brush_layer, indices = splat_quads(splats)
     batch = batch_for_shader(_state.shader, 'TRIS',
                              {"position": position, "uv": uv, "color_alpha": color_alpha,

@@ -81,6 +81,7 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
             settings=impasto.RenderSettings(
                 method=settings.method, depth_offset_per_stroke=settings.depth_offset_per_stroke,
                 paint_order_window=settings.paint_order_window, smoothing=settings.smoothing,
+                fragment_memory_budget=settings.fragment_memory_budget_mib << 20,
                 tile_size=settings.tile_size, background=background),
             window=(x0, y0, width, height))
         self.update_stats("", f"impasto: stamping {gathered.stroke_count} strokes")

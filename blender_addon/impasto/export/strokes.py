@@ -29,8 +29,9 @@ def layer_to_world(strokes, matrix_world):
     return position.astype(np.float32), (strokes["world_radius"] * radius_scale).astype(np.float32)
 
 
-def core_strokes(arrays, position, world_radius, brush_offset=0):
-    """`_impasto.Strokes` from layer arrays with the given world positions and radii."""
+def core_strokes(arrays, position, world_radius, brush_offset=0, opacity=1.0):
+    """`_impasto.Strokes` from layer arrays with the given world positions and radii, every
+    stroke with the layer's `opacity`."""
     impasto = core_module.require()
     return impasto.Strokes(
         position=position, world_radius=world_radius, pressure=arrays["pressure"],
@@ -40,7 +41,8 @@ def core_strokes(arrays, position, world_radius, brush_offset=0):
         brush=(arrays["brush"] + brush_offset).astype(np.int32),
         pressure_width=arrays["pressure_width"], pressure_flow=arrays["pressure_flow"],
         jitter_rotation=arrays["jitter_rotation"], jitter_flow=arrays["jitter_flow"],
-        jitter_width=arrays["jitter_width"])
+        jitter_width=arrays["jitter_width"],
+        opacity=np.full(len(arrays["color"]), opacity, np.float32))
 
 
 class GatheredStrokes:
@@ -79,7 +81,8 @@ def gather_strokes(depsgraph, with_brush_alphas=False):
             raise ValueError(f"stroke layer '{layer_name}': stroke {stroke} uses brush {bad} but "
                              f"the layer has {len(layer_brushes)} brush(es)")
         position, world_radius = layer_to_world(arrays, matrix_world)
-        strokes = core_strokes(arrays, position, world_radius, brush_offset=len(brushes))
+        strokes = core_strokes(arrays, position, world_radius, brush_offset=len(brushes),
+                               opacity=obj.impasto.opacity)
         for brush in layer_brushes:
             brushes.append(brush_export.core_brush(brush, layer_name))
             if with_brush_alphas:
@@ -107,4 +110,4 @@ def empty_stroke_arrays():
                 stroke_number=np.zeros(0, np.int32), seed=np.zeros(0, np.uint32),
                 brush=np.zeros(0, np.int32), pressure_width=float_point,
                 pressure_flow=float_point, jitter_rotation=float_point, jitter_flow=float_point,
-                jitter_width=float_point)
+                jitter_width=float_point, opacity=float_point)

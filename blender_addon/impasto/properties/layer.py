@@ -71,6 +71,12 @@ class IMPASTO_PG_layer(bpy.types.PropertyGroup):
         name="Stroke Layer", default=False,
         description="This mesh object holds impasto strokes (its vertices are stroke points)",
     )
+    opacity: bpy.props.FloatProperty(
+        name="Opacity", default=1.0, min=0.0, max=1.0, subtype='FACTOR',
+        description="Opacity of the whole layer, applied after its strokes are composited, so "
+                    "they never show through each other (animatable; the viewport shows it "
+                    "as flow)",
+    )
     brushes: bpy.props.CollectionProperty(type=IMPASTO_PG_brush, name="Brushes")
     active_brush_index: bpy.props.IntProperty(name="Active Brush", default=0, min=0)
     stroke_settings: bpy.props.PointerProperty(

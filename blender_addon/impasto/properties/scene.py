@@ -16,7 +16,13 @@ class IMPASTO_PG_render_settings(bpy.types.PropertyGroup):
                ('DEPTH_ONLY', "Depth Only",
                 "Per pixel, a smooth depth order that ignores the paint order: fragments "
                 "within the paint order window blend by depth")],
-        default='DEPTH_OFFSET',
+        default='MIXED_ORDER',
+    )
+    fragment_memory_budget_mib: bpy.props.IntProperty(
+        name="Fragment Memory",
+        description="Memory (MiB) that the per-pixel fragment lists of Mixed Order and Depth "
+                    "Only may take; tiles that would need more are rendered in smaller parts",
+        default=2048, min=64, soft_max=16384,
     )
     paint_order_window: bpy.props.FloatProperty(
         name="Paint Order Window",

@@ -21,6 +21,7 @@ def draw_layer(layout, layer):
     settings = layer.impasto
     layout.label(text=f"{layer_mesh.stroke_count(layer.data)} strokes, "
                       f"{len(layer.data.vertices)} points")
+    layout.prop(settings, "opacity", slider=True)
 
     layout.label(text="Brushes")
     row = layout.row()

@@ -50,6 +50,7 @@ class IMPASTO_PT_render_settings(ImpastoRenderPanel, bpy.types.Panel):
         else:
             layout.prop(settings, "paint_order_window")
             layout.prop(settings, "smoothing")
+            layout.prop(settings, "fragment_memory_budget_mib")
         layout.prop(settings, "tile_size")
         layout.prop(settings, "use_canvas_texture")
         column = layout.column()

@@ -102,7 +102,8 @@ TEST(Strokes, ValidateMismatchedArraysThrow) {
       [](Strokes& s) { s.stroke_number.pop_back(); },  [](Strokes& s) { s.seed.pop_back(); },
       [](Strokes& s) { s.brush.pop_back(); },          [](Strokes& s) { s.pressure_width.pop_back(); },
       [](Strokes& s) { s.pressure_flow.pop_back(); },  [](Strokes& s) { s.jitter_rotation.pop_back(); },
-      [](Strokes& s) { s.jitter_flow.pop_back(); },    [](Strokes& s) { s.jitter_width.pop_back(); }};
+      [](Strokes& s) { s.jitter_flow.pop_back(); },    [](Strokes& s) { s.jitter_width.pop_back(); },
+      [](Strokes& s) { s.opacity.pop_back(); }};
   for (const auto& edit : shorten) {
     Strokes s = three_strokes();
     edit(s);
@@ -129,6 +130,8 @@ TEST(Strokes, ValidateOutOfRangeValuesNameStroke) {
       {[](Strokes& s) { s.pressure_width[2] = -0.1f; }, "stroke 2"},
       {[](Strokes& s) { s.jitter_flow[0] = 2.0f; }, "stroke 0"},
       {[](Strokes& s) { s.jitter_rotation[1] = INFINITY; }, "stroke 1"},
+      {[](Strokes& s) { s.opacity[2] = std::nanf(""); }, "stroke 2"},
+      {[](Strokes& s) { s.opacity[0] = 1.01f; }, "stroke 0"},
       {[](Strokes& s) { s.pressure[4] = 1.5f; }, "stroke 1"},
       {[](Strokes& s) { s.reference_screen[8].x = std::nanf(""); }, "stroke 2"},
   };
