@@ -13,6 +13,7 @@ add_library(impasto_core
   composite/mixed_order.cpp
   composite/a_buffer.cpp
   composite/layer_opacity.cpp
+  composite/deep_image.cpp
   canvas/canvas_field.cpp
   render/frame_renderer.cpp
 )

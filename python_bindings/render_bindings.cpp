@@ -12,7 +12,7 @@ void bind_render(py::module_& m) {
   py::class_<RenderSettings>(m, "RenderSettings", "How a frame is composited.")
       .def(py::init([](const std::string& method, double depth_offset_per_stroke,
                        double paint_order_window, double smoothing, size_t fragment_memory_budget,
-                       int tile_size, std::array<float, 4> background) {
+                       int tile_size, std::array<float, 4> background, bool deep_samples) {
              RenderSettings s;
              s.method = parse_composite_method(method);
              s.depth_offset_per_stroke = depth_offset_per_stroke;
@@ -21,6 +21,7 @@ void bind_render(py::module_& m) {
              s.fragment_memory_budget = fragment_memory_budget;
              s.tile_size = tile_size;
              s.background = Vec4f(background[0], background[1], background[2], background[3]);
+             s.deep_samples = deep_samples;
              return s;
            }),
            py::arg("method") = "DEPTH_OFFSET", py::arg("depth_offset_per_stroke") = 1e-5,
@@ -28,9 +29,12 @@ void bind_render(py::module_& m) {
            py::arg("smoothing") = RenderSettings{}.smoothing,
            py::arg("fragment_memory_budget") = RenderSettings{}.fragment_memory_budget,
            py::arg("tile_size") = 64, py::arg("background") = std::array<float, 4>{0, 0, 0, 0},
+           py::arg("deep_samples") = false,
            "method: 'DEPTH_OFFSET', 'MIXED_ORDER' or 'DEPTH_ONLY'; paint_order_window: d of "
            "mixed-order compositing (scene units, > 0); smoothing: gamma in (0, 1]; "
-           "fragment_memory_budget: bytes of tile A-buffers across all threads.")
+           "fragment_memory_budget: bytes of tile A-buffers across all threads; deep_samples: "
+           "keep each pixel's deep samples for write_deep_exr (mixed order or depth only, "
+           "opaque layers).")
       .def_readwrite("depth_offset_per_stroke", &RenderSettings::depth_offset_per_stroke)
       .def_readwrite("paint_order_window", &RenderSettings::paint_order_window)
       .def_readwrite("smoothing", &RenderSettings::smoothing)
@@ -53,6 +57,14 @@ void bind_render(py::module_& m) {
       .def("prepare", &FrameRenderer::prepare, py::call_guard<py::gil_scoped_release>(),
            "Stamping, ordering and binning; ValueError on bad strokes.")
       .def_property_readonly("tile_count", &FrameRenderer::tile_count)
+      .def(
+          "write_deep_exr",
+          [](const FrameRenderer& r, const std::string& path) {
+            write_deep_exr(r.deep_image(), path);
+          },
+          py::arg("path"), py::call_guard<py::gil_scoped_release>(),
+          "Writes the deep samples (settings.deep_samples) as a deep OpenEXR file; flattened, "
+          "they equal combined() without the background. RuntimeError if it cannot be written.")
       .def("render_tiles", &FrameRenderer::render_tiles, py::arg("first"), py::arg("count"),
            py::call_guard<py::gil_scoped_release>())
       .def(

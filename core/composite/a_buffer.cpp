@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
 namespace impasto {
 
@@ -96,14 +97,15 @@ MixedOrderPixel depth_offset_composite(const MixedOrderFragment* fragments, size
 
 MixedOrderPixel composite_pixel(const MixedOrderFragment* fragments, size_t count,
                                 const PixelCompositing& compositing,
-                                TileABufferWorkspace& workspace, const Vec4f& background) {
+                                TileABufferWorkspace& workspace, const Vec4f& background,
+                                FrameVector<DeepSample>* deep_samples = nullptr) {
   switch (compositing.method) {
     case ABufferComposite::MixedOrder:
       return mixed_order_composite(fragments, count, compositing.mixed_order, workspace.pixel,
-                                   background, kEmptyDepth);
+                                   background, kEmptyDepth, deep_samples);
     case ABufferComposite::DepthOnly:
       return depth_only_composite(fragments, count, compositing.mixed_order, workspace.pixel,
-                                  background, kEmptyDepth);
+                                  background, kEmptyDepth, deep_samples);
     case ABufferComposite::DepthOffset:
       break;
   }
@@ -144,7 +146,15 @@ void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_beg
                              const PixelRect& rect, const PixelRect& window,
                              const Vec4f& background, const PixelCompositing& compositing,
                              size_t max_fragment_bytes, TileABufferWorkspace& workspace,
-                             ImageRGBA& color, ImageFloat& depth) {
+                             ImageRGBA& color, ImageFloat& depth,
+                             DeepTileSamples* deep_samples) {
+  const OpacityPasses* passes = compositing.opacity_passes;
+  const bool in_passes = passes && !passes->single_opaque_pass();
+  if (deep_samples && (in_passes || compositing.method == ABufferComposite::DepthOffset))
+    throw std::invalid_argument(
+        "deep output needs the Mixed Order or Depth Only method and layers that are opaque "
+        "(opacity 1 or 0): depth offset and translucent layers composite in ways deep "
+        "samples cannot hold");
   // The memory budget: halve the longer side while the fragments might not fit (a part is
   // composited like a tile of its own).
   if (rect.width * rect.height > 1 &&
@@ -163,11 +173,9 @@ void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_beg
     for (const PixelRect& part : {first, second})
       composite_tile_a_buffer(splats, splats_begin, splats_end, shading, part, window,
                               background, compositing, max_fragment_bytes, workspace, color,
-                              depth);
+                              depth, deep_samples);
     return;
   }
-  const OpacityPasses* passes = compositing.opacity_passes;
-  const bool in_passes = passes && !passes->single_opaque_pass();
   TileABuffer& buffer = workspace.buffer;
   buffer.fill(splats, splats_begin, splats_end, shading, rect,
               in_passes ? passes->stroke_pass_count.data() : nullptr);
@@ -178,8 +186,12 @@ void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_beg
       const MixedOrderPixel pixel =
           in_passes ? composite_pixel_in_passes(fragments, buffer.pixel_pass_counts(x, y), count,
                                                 compositing, workspace, background)
-                    : composite_pixel(fragments, count, compositing, workspace, background);
+                    : composite_pixel(fragments, count, compositing, workspace, background,
+                                      deep_samples ? &deep_samples->samples : nullptr);
       const int wx = rect.x0 + x - window.x0, wy = rect.y0 + y - window.y0;
+      if (deep_samples)
+        deep_samples->pixel.resize(deep_samples->samples.size(),
+                                   uint32_t(size_t(wy) * size_t(window.width) + size_t(wx)));
       color.at(wx, wy) = pixel.color;
       depth.at(wx, wy) = pixel.depth;
     }

@@ -7,6 +7,7 @@
 #include "base/frame_memory.h"
 #include "base/image.h"
 #include "base/tiles.h"
+#include "composite/deep_image.h"
 #include "composite/layer_opacity.h"
 #include "composite/mixed_order.h"
 #include "composite/splat_rasterizer.h"
@@ -95,12 +96,14 @@ struct PixelCompositing {
 // composite_tile_front_to_back (kEmptyDepth where the alpha never reaches 1/255), taken from
 // the pass of all visible strokes. A tile whose fragments could exceed `max_fragment_bytes`
 // (fragment_bound x TileABuffer::kBytesPerFragment) is split in halves until they fit or a
-// part is one pixel.
+// part is one pixel. With `deep_samples` (MixedOrder and DepthOnly in one pass only; throws
+// std::invalid_argument otherwise) every pixel's deep samples are appended to it.
 void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_begin,
                              const uint32_t* splats_end, const SplatShading& shading,
                              const PixelRect& tile, const PixelRect& window,
                              const Vec4f& background, const PixelCompositing& compositing,
                              size_t max_fragment_bytes, TileABufferWorkspace& workspace,
-                             ImageRGBA& color, ImageFloat& depth);
+                             ImageRGBA& color, ImageFloat& depth,
+                             DeepTileSamples* deep_samples = nullptr);
 
 }  // namespace impasto

@@ -39,7 +39,8 @@ class MixedOrderSolver {
       : fragments_(fragments), count_(count), settings_(settings), ws_(workspace) {}
 
   template <bool PaintOrderTree>
-  MixedOrderPixel run(const Vec4f& background, float empty_depth) {
+  MixedOrderPixel run(const Vec4f& background, float empty_depth,
+                      FrameVector<DeepSample>* deep_samples) {
     validate_mixed_order_settings(settings_);
     if (count_ > size_t(UINT32_MAX))
       throw std::invalid_argument("more than 2^32 - 1 fragments in one pixel");
@@ -47,7 +48,7 @@ class MixedOrderSolver {
     limit_to_early_out_reach();
     if (PaintOrderTree) assign_ranks();
     integrate_replacement_colors<PaintOrderTree>();
-    return composite_in_depth_order(background, empty_depth);
+    return composite_in_depth_order(background, empty_depth, deep_samples);
   }
 
  private:
@@ -235,7 +236,8 @@ class MixedOrderSolver {
 
   // C = (c''_1, α_1) ⊕ ... ⊕ (c''_n, α_n) in depth order, c''_i = c'_i α_i / α'_i, over the
   // background; the Depth pass where the alpha reaches kMixedOrderVisibleAlpha.
-  MixedOrderPixel composite_in_depth_order(const Vec4f& background, float empty_depth) const {
+  MixedOrderPixel composite_in_depth_order(const Vec4f& background, float empty_depth,
+                                           FrameVector<DeepSample>* deep_samples) const {
     Rgba::Pair red_green{0.0, 0.0};
     double blue = 0.0;
     double transmittance = 1.0;
@@ -250,6 +252,11 @@ class MixedOrderSolver {
       const double weight = transmittance * scale;
       red_green += weight * integral.red_green;
       blue += weight * integral.blue_alpha[0];
+      if (deep_samples)
+        deep_samples->push_back({Vec3f(float(scale * integral.red_green[0]),
+                                       float(scale * integral.red_green[1]),
+                                       float(scale * integral.blue_alpha[0])),
+                                 f.alpha, f.depth});
       const double before = transmittance;
       transmittance *= 1.0 - double(f.alpha);
       if (before > kVisibleTransmittance && transmittance <= kVisibleTransmittance)
@@ -275,17 +282,17 @@ class MixedOrderSolver {
 MixedOrderPixel mixed_order_composite(const MixedOrderFragment* fragments, size_t count,
                                       const MixedOrderSettings& settings,
                                       MixedOrderWorkspace& workspace, const Vec4f& background,
-                                      float empty_depth) {
+                                      float empty_depth, FrameVector<DeepSample>* deep_samples) {
   return MixedOrderSolver(fragments, count, settings, workspace)
-      .run<true>(background, empty_depth);
+      .run<true>(background, empty_depth, deep_samples);
 }
 
 MixedOrderPixel depth_only_composite(const MixedOrderFragment* fragments, size_t count,
                                      const MixedOrderSettings& settings,
                                      MixedOrderWorkspace& workspace, const Vec4f& background,
-                                     float empty_depth) {
+                                     float empty_depth, FrameVector<DeepSample>* deep_samples) {
   return MixedOrderSolver(fragments, count, settings, workspace)
-      .run<false>(background, empty_depth);
+      .run<false>(background, empty_depth, deep_samples);
 }
 
 }  // namespace impasto

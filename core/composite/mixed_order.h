@@ -53,6 +53,15 @@ struct MixedOrderPixel {
   Vec4f color{0.0f};
   float depth = 0.0f;
 };
+
+// One sample of a deep image: a fragment with its replacement colour, premultiplied. The
+// samples of a pixel in depth order, composited front to back with the over operator, give
+// exactly the pixel's mixed-order colour (without the background).
+struct DeepSample {
+  Vec3f color;  // c''_i = c'_i α_i / α'_i
+  float alpha;  // α_i
+  float depth;  // z_i
+};
 constexpr float kMixedOrderVisibleAlpha = 1.0f / 255.0f;
 
 // Scratch buffers of mixed_order_composite and depth_only_composite, kept between calls so
@@ -94,13 +103,15 @@ class MixedOrderWorkspace {
 // O(n log n) time (the binary tree over ranks and the event sweep of §2.2.5, integrals kept as
 // differences and recovered by a prefix sum), O(n) memory in `workspace`. `background` is the
 // premultiplied RGBA composited under the result; `empty_depth` the Depth value of a pixel
-// that never becomes visible. Throws std::invalid_argument on invalid settings, a depth that
+// that never becomes visible. With `deep_samples`, the pixel's fragments that took part are
+// appended to it in depth order as deep samples (c''_i, α_i, z_i). Throws std::invalid_argument on invalid settings, a depth that
 // is NaN or infinite, or more than 2^32 - 1 fragments.
 MixedOrderPixel mixed_order_composite(const MixedOrderFragment* fragments, size_t count,
                                       const MixedOrderSettings& settings,
                                       MixedOrderWorkspace& workspace,
                                       const Vec4f& background = Vec4f(0.0f),
-                                      float empty_depth = 1e10f);
+                                      float empty_depth = 1e10f,
+                                      FrameVector<DeepSample>* deep_samples = nullptr);
 
 // The depth-only variant: S(z) = Σ_{z - d/2 < z_i < z + d/2} (c_i, α_i), the rest as above,
 // stroke numbers ignored. O(n) after the depth sort (a sliding-window sum instead of the tree).
@@ -108,6 +119,7 @@ MixedOrderPixel depth_only_composite(const MixedOrderFragment* fragments, size_t
                                      const MixedOrderSettings& settings,
                                      MixedOrderWorkspace& workspace,
                                      const Vec4f& background = Vec4f(0.0f),
-                                     float empty_depth = 1e10f);
+                                     float empty_depth = 1e10f,
+                                     FrameVector<DeepSample>* deep_samples = nullptr);
 
 }  // namespace impasto

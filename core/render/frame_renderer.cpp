@@ -87,6 +87,13 @@ void FrameRenderer::prepare() {
   stamping.canvas_fades = settings_.canvas_fades;
   stamped_ = stamp_strokes(strokes_, camera_, stamping);
   opacity_passes_ = layer_opacity_passes(strokes_.opacity);
+  if (settings_.deep_samples) {
+    if (settings_.method == CompositeMethod::DepthOffset || !opacity_passes_.single_opaque_pass())
+      throw std::invalid_argument(
+          "deep output needs the Mixed Order or Depth Only method and layers that are opaque "
+          "(opacity 1 or 0)");
+    deep_tiles_.assign(size_t(grid_.tile_count()), DeepTileSamples{});
+  }
   // Depth offset composites the tile's splats in offset-depth order; the A-buffer methods
   // fill every pixel in paint order, so a fragment's index in its pixel is its paint rank.
   FrameVector<uint32_t> order =
@@ -147,10 +154,18 @@ void FrameRenderer::render_tile(int index, const SplatShading& shading) {
   compositing.mixed_order = mixed_order_settings(settings_);
   compositing.depth_offset_per_stroke = settings_.depth_offset_per_stroke;
   compositing.opacity_passes = &opacity_passes_;
+  DeepTileSamples* deep = settings_.deep_samples ? &deep_tiles_[size_t(index)] : nullptr;
+  if (deep) deep->pixel.clear(), deep->samples.clear();  // a tile rendered again replaces its samples
   composite_tile_a_buffer(stamped_.splats, tile_bins_.begin(index), tile_bins_.end(index),
                           shading, grid_.tile(index), grid_.window(), settings_.background,
                           compositing, tile_fragment_bytes(),
-                          a_buffer_workspaces_->per_thread.local(), color_, depth_);
+                          a_buffer_workspaces_->per_thread.local(), color_, depth_, deep);
+}
+
+DeepImage FrameRenderer::deep_image() const {
+  if (!settings_.deep_samples)
+    throw std::logic_error("deep samples were not asked for (RenderSettings::deep_samples)");
+  return DeepImage(grid_.window().width, grid_.window().height, deep_tiles_);
 }
 
 bool FrameRenderer::render(const std::function<bool(int, int)>& progress,

@@ -5,6 +5,7 @@
 #include "base/camera.h"
 #include "base/image.h"
 #include "base/tiles.h"
+#include "composite/deep_image.h"
 #include "composite/layer_opacity.h"
 #include "composite/splat_rasterizer.h"
 #include "stroke/brush.h"
@@ -40,6 +41,9 @@ struct RenderSettings {
   size_t fragment_memory_budget = size_t(2) << 30;
   int tile_size = 64;                     // pixels
   Vec4f background{0.0f};                 // premultiplied RGBA under the painting
+  // Keep every pixel's deep samples for deep_image() (MixedOrder and DepthOnly, layers of
+  // opacity 1 or 0 only; prepare() throws std::invalid_argument otherwise).
+  bool deep_samples = false;
   CanvasFadeRanges canvas_fades;
 };
 
@@ -78,6 +82,8 @@ class FrameRenderer {
   size_t splat_count() const { return stamped_.splats.size(); }
   int stroke_count() const { return strokes_.stroke_count(); }
   const StampedStrokes& stamped() const { return stamped_; }
+  // The deep samples of the window (settings.deep_samples), gathered from the tiles rendered.
+  DeepImage deep_image() const;
 
  private:
   SplatShading tile_shading() const;
@@ -94,6 +100,7 @@ class FrameRenderer {
   bool prepared_ = false;
   StampedStrokes stamped_;
   OpacityPasses opacity_passes_;
+  std::vector<DeepTileSamples> deep_tiles_;  // per tile, with settings.deep_samples
   TileBins tile_bins_;
   ImageRGBA color_;
   ImageFloat depth_;

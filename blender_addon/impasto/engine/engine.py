@@ -5,6 +5,8 @@ binning, and all tiles in one parallel loop while this (Blender's render) thread
 progress and stats and checks Esc every PROGRESS_INTERVAL_S; then the Combined and Depth
 passes of the render window (the border when one is set).
 """
+import os
+import re
 import time
 
 import bpy
@@ -19,6 +21,28 @@ from ..export import strokes as stroke_export
 PROGRESS_INTERVAL_S = 0.05
 # Depth where nothing is painted (the core's value, also Blender's empty Z).
 EMPTY_DEPTH = 1e10
+
+
+def deep_output_path(template, frame):
+    """The deep EXR path of `frame`: Blender-relative paths made absolute, the last run of #
+    replaced by the zero-padded frame number (four digits appended when there is none)."""
+    path = bpy.path.abspath(template)
+    runs = list(re.finditer(r"#+", path))
+    if not runs:
+        root, extension = os.path.splitext(path)
+        return f"{root}{frame:04d}{extension or '.exr'}"
+    run = runs[-1]
+    return f"{path[:run.start()]}{frame:0{len(run.group())}d}{path[run.end():]}"
+
+
+def deep_output_problem(settings, strokes):
+    """Why this frame cannot have a deep EXR, or None."""
+    if settings.method == 'DEPTH_OFFSET':
+        return "deep EXR needs the Mixed Order or Depth Only method"
+    opacity = np.asarray(strokes.opacity)
+    if np.any((opacity > 0.0) & (opacity < 1.0)):
+        return "deep EXR needs opaque layers (opacity 1 or 0): translucent layers are summed in passes"
+    return None
 
 
 def background_color(scene):
@@ -75,6 +99,12 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
             return
 
         settings = scene.impasto
+        write_deep = settings.use_deep_output
+        if write_deep:
+            problem = deep_output_problem(settings, gathered.strokes)
+            if problem is not None:
+                self.report({'WARNING'}, f"impasto: {problem}; no deep file written")
+                write_deep = False
         renderer = impasto.FrameRenderer(
             camera, gathered.strokes, gathered.brushes,
             canvas_texture=brush_export.canvas_texture(settings),
@@ -82,7 +112,7 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
                 method=settings.method, depth_offset_per_stroke=settings.depth_offset_per_stroke,
                 paint_order_window=settings.paint_order_window, smoothing=settings.smoothing,
                 fragment_memory_budget=settings.fragment_memory_budget_mib << 20,
-                tile_size=settings.tile_size, background=background),
+                tile_size=settings.tile_size, background=background, deep_samples=write_deep),
             window=(x0, y0, width, height))
         self.update_stats("", f"impasto: stamping {gathered.stroke_count} strokes")
         started = time.monotonic()
@@ -105,6 +135,11 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
                               f"{time.monotonic() - started:.2f} s")
         self._write_result(scene, width, height, np.asarray(renderer.combined()),
                            np.asarray(renderer.depth()))
+        if write_deep:
+            path = deep_output_path(settings.deep_output_path, scene.frame_current)
+            os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+            renderer.write_deep_exr(path)
+            self.report({'INFO'}, f"impasto: deep EXR written to {path}")
 
     def _write_result(self, scene, width, height, combined, depth):
         # The result covers the render window; Blender places it in the full frame (border

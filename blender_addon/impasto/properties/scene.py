@@ -41,6 +41,19 @@ class IMPASTO_PG_render_settings(bpy.types.PropertyGroup):
         description="Depth (scene units) by which each later stroke is moved towards the camera",
         default=1e-5, min=0.0, soft_max=1e-2, precision=7, step=0.001,
     )
+    use_deep_output: bpy.props.BoolProperty(
+        name="Deep EXR",
+        description="Also write every pixel's fragments with their mixed-order colours as a "
+                    "deep OpenEXR file, to merge with other deep renders in a compositor "
+                    "(Mixed Order or Depth Only, opaque layers)",
+        default=False,
+    )
+    deep_output_path: bpy.props.StringProperty(
+        name="Deep Output",
+        description="Deep EXR file of each frame; # characters become the frame number "
+                    "(four digits are added when there are none)",
+        default="//deep/impasto_####.exr", subtype='FILE_PATH',
+    )
     tile_size: bpy.props.IntProperty(
         name="Tile Size", description="Side of the square render tiles, in pixels",
         default=64, min=8, max=1024,

@@ -51,6 +51,10 @@ class IMPASTO_PT_render_settings(ImpastoRenderPanel, bpy.types.Panel):
             layout.prop(settings, "paint_order_window")
             layout.prop(settings, "smoothing")
             layout.prop(settings, "fragment_memory_budget_mib")
+            layout.prop(settings, "use_deep_output")
+            row = layout.row()
+            row.active = settings.use_deep_output
+            row.prop(settings, "deep_output_path")
         layout.prop(settings, "tile_size")
         layout.prop(settings, "use_canvas_texture")
         column = layout.column()
