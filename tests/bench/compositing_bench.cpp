@@ -6,8 +6,11 @@
 //   depth_offset_s  a per-pixel sort by offset depth z - c s (Eq. 2.3) and over,
 //   mixed_order_s   mixed_order_composite (§2.2.5, default settings),
 // and mixed_order_frame_s is a whole FrameRenderer frame with the MixedOrder method
-// (stamping, rasterisation into tile A-buffers, compositing). Prints "name: value" lines;
-// timings are medians of several runs, all on TBB's threads.
+// (stamping, rasterisation into tile A-buffers, compositing). Then a Bee-scale painting
+// (Table 2.1: 118M fragments, 5002 per pixel; 162 s on one core, 9.8 s on a GTX 480) renders
+// one mixed-order frame under the default fragment memory budget: bee_frame_s and the
+// frame's peak resident memory, bee_peak_rss_mib. Prints "name: value" lines; timings are
+// medians of several runs (the Bee frame: one), all on TBB's threads.
 #include "composite/a_buffer.h"
 #include "composite/mixed_order.h"
 #include "render/frame_renderer.h"
@@ -19,9 +22,12 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <numeric>
+#include <string>
 #include <vector>
 
 using namespace impasto;
@@ -63,6 +69,69 @@ Vec4f sort_and_over(const MixedOrderFragment* fragments, size_t count, SortScrat
   }
   return Vec4f(color, 1.0f - transmittance);
 }
+
+// The fragments of every pixel, counted one small tile at a time so that memory stays
+// bounded whatever the painting.
+struct FragmentCount {
+  size_t total = 0;
+  size_t max_per_pixel = 0;
+};
+FragmentCount count_fragments(const SplatList& splats, const std::vector<uint32_t>& order,
+                              const SplatShading& shading, const Camera& camera) {
+  const TileGrid grid(PixelRect{0, 0, camera.width(), camera.height()}, 16);
+  const TileBins bins = bin_splats_to_tiles(splats, FrameVector<uint32_t>(order.begin(), order.end()), grid);
+  tbb::enumerable_thread_specific<TileABuffer> buffers;
+  std::atomic<size_t> total{0}, max_per_pixel{0};
+  parallel_for_tiles(0, grid.tile_count(), [&](int tile) {
+    TileABuffer& buffer = buffers.local();
+    buffer.fill(splats, bins.begin(tile), bins.end(tile), shading, grid.tile(tile));
+    size_t most = 0;
+    for (int y = 0; y < buffer.rect().height; ++y)
+      for (int x = 0; x < buffer.rect().width; ++x) most = std::max(most, buffer.pixel_count(x, y));
+    total += buffer.fragment_count();
+    for (size_t seen = max_per_pixel; seen < most && !max_per_pixel.compare_exchange_weak(seen, most);) {}
+  });
+  return {total, max_per_pixel};
+}
+
+// Starts a new peak of the resident set (Linux: clear_refs 5), and reads it (VmHWM), MiB.
+void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
+double peak_rss_mib() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  return -1.0;
+}
+
+std::vector<uint32_t> splats_in_paint_order(const SplatList& splats) {
+  std::vector<uint32_t> order(splats.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return splats[a].stroke_number < splats[b].stroke_number;
+  });
+  return order;
+}
+
+// One mixed-order frame of the Bee-scale painting under the default memory budget.
+void bee_scale_frame(const std::vector<Brush>& brushes, const SplatShading& shading) {
+  const bench::SyntheticPainting bee = bench::make_bee_scale_painting();
+  const SplatList splats = stamp_strokes(bee.strokes, bee.camera, StampingSettings{}).splats;
+  const FragmentCount count = count_fragments(splats, splats_in_paint_order(splats), shading, bee.camera);
+  RenderSettings settings;
+  settings.method = CompositeMethod::MixedOrder;
+  reset_peak_rss();
+  const double bee_frame_s = median_seconds(1, [&] {
+    FrameRenderer renderer(bee.camera, bee.strokes, brushes, std::nullopt, settings);
+    renderer.render();
+  });
+  std::printf("bee_strokes: %d\n", bee.strokes.stroke_count());
+  std::printf("bee_splats: %zu\n", splats.size());
+  std::printf("bee_fragments: %zu\n", count.total);
+  std::printf("bee_max_fragments_per_pixel: %zu\n", count.max_per_pixel);
+  std::printf("bee_fragment_memory_budget_mib: %zu\n", settings.fragment_memory_budget >> 20);
+  std::printf("bee_frame_s: %.4f\n", bee_frame_s);
+  std::printf("bee_peak_rss_mib: %.0f\n", peak_rss_mib());
+}
 }  // namespace
 
 int main() {
@@ -70,12 +139,11 @@ int main() {
   const std::vector<Brush> brushes{Brush::soft_round()};
   SplatShading shading;
   shading.brushes = &brushes;
+  // First, while the process is small: the Bee frame's peak memory is its own.
+  bee_scale_frame(brushes, shading);
+
   const SplatList splats = stamp_strokes(painting.strokes, painting.camera, StampingSettings{}).splats;
-  std::vector<uint32_t> paint_order(splats.size());
-  std::iota(paint_order.begin(), paint_order.end(), 0u);
-  std::stable_sort(paint_order.begin(), paint_order.end(), [&](uint32_t a, uint32_t b) {
-    return splats[a].stroke_number < splats[b].stroke_number;
-  });
+  const std::vector<uint32_t> paint_order = splats_in_paint_order(splats);
   const PixelRect frame{0, 0, painting.camera.width(), painting.camera.height()};
   TileABuffer buffer;
   buffer.fill(splats, paint_order.data(), paint_order.data() + paint_order.size(), shading, frame);

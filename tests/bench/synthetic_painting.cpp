@@ -6,8 +6,8 @@
 
 namespace impasto::bench {
 
-SyntheticPainting make_portrait_scale_painting(int stroke_count, int width, int height,
-                                               uint64_t seed) {
+SyntheticPainting make_synthetic_painting(int stroke_count, int hotspot_every, int width,
+                                          int height, uint64_t seed) {
   BlenderCameraParams params;
   params.world_from_camera = Mat4(1.0);
   params.world_from_camera[3] = Vec4(0.0, 0.0, 4.2, 1.0);  // looking down -z at the origin
@@ -19,12 +19,17 @@ SyntheticPainting make_portrait_scale_painting(int stroke_count, int width, int 
   const HashRng rng(seed, 1);
   uint64_t n = 0;
   constexpr int kPointsPerStroke = 8;
+  const Vec3 kHotspotCenter(0.35, 0.25, 0.0);
   const double width_px = 8.0;
   for (int k = 0; k < stroke_count; ++k) {
-    // A point on the front hemisphere, a tangent direction, and a shell radius.
-    const double z = rng.uniform(n++) * 0.95 + 0.05;
+    // A point on the front hemisphere, a tangent direction, and a shell radius. One stroke in
+    // `hotspot_every` is a detail painted over and over (an eye, a hair whorl) within a small
+    // cap, as the Portrait's busiest pixels are (662 fragments).
+    const bool hotspot = k % hotspot_every == 0;
+    const double z = hotspot ? 1.0 - 0.003 * rng.uniform(n++) : rng.uniform(n++) * 0.95 + 0.05;
     const double phi = 2.0 * M_PI * rng.uniform(n++);
-    const Vec3 normal(std::sqrt(1.0 - z * z) * std::cos(phi), std::sqrt(1.0 - z * z) * std::sin(phi), z);
+    Vec3 normal(std::sqrt(1.0 - z * z) * std::cos(phi), std::sqrt(1.0 - z * z) * std::sin(phi), z);
+    if (hotspot) normal = glm::normalize(normal + kHotspotCenter);
     const Vec3 helper = std::abs(normal.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
     const Vec3 u = glm::normalize(glm::cross(normal, helper)), v = glm::cross(normal, u);
     const double angle = 2.0 * M_PI * rng.uniform(n++);
@@ -58,5 +63,9 @@ SyntheticPainting make_portrait_scale_painting(int stroke_count, int width, int 
   }
   return painting;
 }
+
+SyntheticPainting make_portrait_scale_painting() { return make_synthetic_painting(14000, 20); }
+
+SyntheticPainting make_bee_scale_painting() { return make_synthetic_painting(80000, 6); }
 
 }  // namespace impasto::bench
