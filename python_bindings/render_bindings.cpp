@@ -11,12 +11,14 @@ namespace impasto::bindings {
 void bind_render(py::module_& m) {
   py::class_<RenderSettings>(m, "RenderSettings", "How a frame is composited.")
       .def(py::init([](const std::string& method, double depth_offset_per_stroke,
-                       double paint_order_window, double smoothing, size_t fragment_memory_budget,
+                       double paint_order_window, double paint_order_window_growth,
+                       double smoothing, size_t fragment_memory_budget,
                        int tile_size, std::array<float, 4> background, bool deep_samples) {
              RenderSettings s;
              s.method = parse_composite_method(method);
              s.depth_offset_per_stroke = depth_offset_per_stroke;
              s.paint_order_window = paint_order_window;
+             s.paint_order_window_growth = paint_order_window_growth;
              s.smoothing = smoothing;
              s.fragment_memory_budget = fragment_memory_budget;
              s.tile_size = tile_size;
@@ -26,17 +28,20 @@ void bind_render(py::module_& m) {
            }),
            py::arg("method") = "DEPTH_OFFSET", py::arg("depth_offset_per_stroke") = 1e-5,
            py::arg("paint_order_window") = RenderSettings{}.paint_order_window,
+           py::arg("paint_order_window_growth") = 0.0,
            py::arg("smoothing") = RenderSettings{}.smoothing,
            py::arg("fragment_memory_budget") = RenderSettings{}.fragment_memory_budget,
            py::arg("tile_size") = 64, py::arg("background") = std::array<float, 4>{0, 0, 0, 0},
            py::arg("deep_samples") = false,
            "method: 'DEPTH_OFFSET', 'MIXED_ORDER' or 'DEPTH_ONLY'; paint_order_window: d of "
-           "mixed-order compositing (scene units, > 0); smoothing: gamma in (0, 1]; "
+           "mixed-order compositing (scene units, > 0); paint_order_window_growth: b in [0, 1) "
+           "of the window d(z) = d + b z; smoothing: gamma in (0, 1]; "
            "fragment_memory_budget: bytes of tile A-buffers across all threads; deep_samples: "
            "keep each pixel's deep samples for write_deep_exr (mixed order or depth only, "
            "opaque layers).")
       .def_readwrite("depth_offset_per_stroke", &RenderSettings::depth_offset_per_stroke)
       .def_readwrite("paint_order_window", &RenderSettings::paint_order_window)
+      .def_readwrite("paint_order_window_growth", &RenderSettings::paint_order_window_growth)
       .def_readwrite("smoothing", &RenderSettings::smoothing)
       .def_readwrite("fragment_memory_budget", &RenderSettings::fragment_memory_budget)
       .def_readwrite("tile_size", &RenderSettings::tile_size);

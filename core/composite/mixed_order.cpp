@@ -13,6 +13,9 @@ void validate_mixed_order_settings(const MixedOrderSettings& settings) {
   if (!std::isfinite(settings.paint_order_window) || !(settings.paint_order_window > 0.0))
     throw std::invalid_argument("paint order window d must be a positive finite depth, got " +
                                 std::to_string(settings.paint_order_window));
+  if (!(settings.paint_order_window_growth >= 0.0 && settings.paint_order_window_growth < 1.0))
+    throw std::invalid_argument("paint order window growth b must lie in [0, 1), got " +
+                                std::to_string(settings.paint_order_window_growth));
   if (!(settings.smoothing > 0.0 && settings.smoothing <= 1.0))
     throw std::invalid_argument("smoothing gamma must lie in (0, 1], got " +
                                 std::to_string(settings.smoothing));
@@ -96,28 +99,44 @@ class MixedOrderSolver {
     }
     std::sort(keys.begin(), keys.end());
     reach_ = keys.size();
+    origin_ = reach_ ? double(at_depth(0).depth) : 0.0;
+    if (settings_.paint_order_window_growth > 0.0 && origin_ < 0.0)
+      throw std::invalid_argument("a paint order window that grows with depth needs depths >= 0");
+  }
+
+  // The events of a fragment at depth z (relative to the nearest fragment, `origin_`), with
+  // the window d(z) = d + b z: it is in the S window of the depths (enter, exit), the
+  // solutions of z' + d(z') / 2 = z and z' - d(z') / 2 = z, and its box filter covers
+  // z ± γ d(z) / 2. All four grow with z (b < 1, γ b < 2), so each sequence is in depth order.
+  MixedOrderWorkspace::Events events_at(double z) const {
+    const double growth = settings_.paint_order_window_growth;
+    const double window_at_origin = settings_.paint_order_window + growth * origin_;
+    const double half_box = settings_.smoothing * (window_at_origin + growth * z) / 2.0;
+    return {(z - window_at_origin / 2.0) / (1.0 + growth / 2.0), z - half_box, z + half_box,
+            (z + window_at_origin / 2.0) / (1.0 - growth / 2.0)};
   }
 
   // The early-out: the depth-order transmittance depends on the alphas alone. Once it falls
-  // below ε at fragment k, fragments at z >= z_k + (1 + γ) d / 2 lie outside the S window of
-  // every z within γd/2 of z_1..z_k, and all that lies behind fragment k is weighted by less
-  // than ε: leave them out.
+  // below ε at fragment k, fragments that enter the S window only after the box filter of
+  // fragment k closes (and so after those of 1..k) cannot change the replacement colours of
+  // 1..k, and all that lies behind fragment k is weighted by less than ε: leave them out.
   void limit_to_early_out_reach() {
     const double epsilon = settings_.opaque_transmittance;
-    if (epsilon <= 0.0) return;
+    if (epsilon <= 0.0 || reach_ == 0) return;
     double transmittance = 1.0;
     for (size_t k = 0; k < reach_; ++k) {
       transmittance *= 1.0 - double(at_depth(k).alpha);
       if (transmittance < epsilon) {
-        const double limit = double(at_depth(k).depth) +
-                             (1.0 + settings_.smoothing) * settings_.paint_order_window / 2.0;
+        const double last_close = events_at(relative_depth(k)).close;
         size_t end = k + 1;
-        while (end < reach_ && double(at_depth(end).depth) < limit) ++end;
+        while (end < reach_ && events_at(relative_depth(end)).enter < last_close) ++end;
         reach_ = end;
         return;
       }
     }
   }
+
+  double relative_depth(size_t position) const { return double(at_depth(position).depth) - origin_; }
 
   // Ranks 0..reach-1 of the kept fragments in paint order (stroke number, then input index),
   // stored per depth-order position. Input already in paint order needs no sort: the rank is
@@ -163,9 +182,9 @@ class MixedOrderSolver {
       tree[node] = over_in_beta_form(tree[2 * node + 1], tree[2 * node]);
   }
 
-  // γd (c'_i, α'_i) of §2.2.5 for every kept fragment. A sweep over the events z_i ± d/2
-  // (where fragment i enters and leaves the S window) and z_i ± γd/2 (where fragment i's box
-  // filter opens and closes): between two consecutive events S is constant, so the integral
+  // γd(z_i) (c'_i, α'_i) of §2.2.5 for every kept fragment (the factor cancels in c'_i / α'_i).
+  // A sweep over the events where fragment i enters and leaves the S window (z_i ± d/2 for a
+  // constant window) and where its box filter opens and closes (z_i ± γd/2): between two consecutive events S is constant, so the integral
   // of S from the first event grows by S × length, and fragment i's box integral is the
   // integral where its box closes minus the integral where it opens. At most 4n
   // sub-intervals, O(1) each, plus an O(log n) tree update per entering or leaving fragment.
@@ -180,11 +199,8 @@ class MixedOrderSolver {
       // which leaves the whole tree empty again for the next pixel.
       if (ws_.tree.size() < 2 * leaf_count_) ws_.tree.resize(2 * leaf_count_, kEmptyLeaf);
     }
-    const double half_window = settings_.paint_order_window / 2.0;
-    const double half_box = settings_.smoothing * settings_.paint_order_window / 2.0;
     // The four event positions of every fragment, in depth order, relative to the nearest
     // fragment (in double: full precision), and its (c_i, α_i).
-    const double origin = double(at_depth(0).depth);
     auto& events = ws_.events;
     auto& fragment_rgba = ws_.fragment_rgba;
     auto& box_integrals = ws_.box_integrals;
@@ -193,8 +209,7 @@ class MixedOrderSolver {
     box_integrals.resize(n);
     for (size_t p = 0; p < n; ++p) {
       const MixedOrderFragment& f = at_depth(p);
-      const double z = double(f.depth) - origin;
-      events[p] = {z - half_window, z - half_box, z + half_box, z + half_window};
+      events[p] = events_at(double(f.depth) - origin_);
       fragment_rgba[p] = Rgba{Rgba::Pair{double(f.color.x), double(f.color.y)},
                               Rgba::Pair{double(f.color.z), double(f.alpha)}};
     }
@@ -276,6 +291,7 @@ class MixedOrderSolver {
   const MixedOrderSettings& settings_;
   MixedOrderWorkspace& ws_;
   size_t reach_ = 0;       // depth-order positions [0, reach) take part
+  double origin_ = 0.0;    // depth of the nearest fragment
   size_t leaf_count_ = 1;  // leaves of the paint tree, a power of two >= reach
 };
 

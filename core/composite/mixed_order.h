@@ -9,7 +9,9 @@
 //   C             = (c''_1, α_1) ⊕ ... ⊕ (c''_n, α_n)   in depth order, nearest first.
 // C satisfies Properties 1-4 of §2.2.2: same-depth adjacent strokes merge, fragments more
 // than d apart composite in depth order, zero-alpha fragments have no effect, and C is
-// continuous in colours, alphas and depths.
+// continuous in colours, alphas and depths. The window may grow with depth, d(z) = d + b z
+// (b < 1, the Lipschitz condition of line 502): S(z) then holds the fragments within
+// d(z) / 2 of z and the box filter of fragment i is γ d(z_i) wide.
 //
 // The depth-only variant (end of §2.3.3) replaces S by the plain sum of (c_i, α_i) over the
 // same window: a temporally coherent depth order that ignores the paint order (Properties 2-4).
@@ -33,17 +35,23 @@ struct MixedOrderSettings {
   // d: fragments closer than this composite in paint order, farther apart in depth order.
   // Scene units, > 0 and finite.
   double paint_order_window = 0.05;
-  // γ in (0, 1]: width of the box filter that smooths S, as a fraction of d.
+  // b of a window that grows with depth, d(z) = d + b z (the variable window of §2.2.5, line
+  // 502: |d(z1) - d(z2)| <= |z1 - z2| holds for b <= 1, which keeps C continuous). With
+  // perspective, a surface farther away packs a larger depth range into a pixel; b keeps the
+  // paint-order tolerance in proportion. In [0, 1); 0 is the constant window of the thesis.
+  double paint_order_window_growth = 0.0;
+  // γ in (0, 1]: width of the box filter that smooths S, as a fraction of d(z_i).
   double smoothing = 0.5;
   // ε of the early-out: once the depth-order transmittance Π(1 - α_j) over the nearest k
-  // fragments falls below ε, only fragments nearer than z_k + (1 + γ) d / 2 take part (the
-  // farther ones cannot reach the replacement colours of fragments 1..k, and everything
-  // behind fragment k is weighted by less than ε), so every channel of the result is within
-  // ε of the exact C. 0 computes C exactly. In [0, 1).
+  // fragments falls below ε, only fragments whose S windows overlap the box filters of
+  // fragments 1..k take part (the others cannot reach those replacement colours, and
+  // everything behind fragment k is weighted by less than ε), so every channel of the result
+  // is within ε of the exact C. 0 computes C exactly. In [0, 1).
   double opaque_transmittance = 1.0 / 1024.0;
 };
 
-// Throws std::invalid_argument unless d > 0 is finite, γ is in (0, 1] and ε is in [0, 1).
+// Throws std::invalid_argument unless d > 0 is finite, b is in [0, 1), γ is in (0, 1] and ε
+// is in [0, 1).
 void validate_mixed_order_settings(const MixedOrderSettings& settings);
 
 // The composite of one pixel: premultiplied RGBA, and the depth of the depth-order fragment
@@ -93,7 +101,7 @@ class MixedOrderWorkspace {
   FrameVector<Events> events;
   FrameVector<Rgba> fragment_rgba;        // per depth-order position: (c_i, α_i)
   FrameVector<Rgba> tree;                 // binary tree over ranks in the β form, root at 1
-  FrameVector<Rgba> box_integrals;        // per depth-order position: γd (c'_i, α'_i)
+  FrameVector<Rgba> box_integrals;        // per depth-order position: γd(z_i) (c'_i, α'_i)
 };
 
 // C(f_1, ..., f_n) of §2.2.5 for `count` fragments of one pixel, in any order: the paint order
@@ -103,7 +111,7 @@ class MixedOrderWorkspace {
 // O(n log n) time (the binary tree over ranks and the event sweep of §2.2.5, integrals kept as
 // differences and recovered by a prefix sum), O(n) memory in `workspace`. `background` is the
 // premultiplied RGBA composited under the result; `empty_depth` the Depth value of a pixel
-// that never becomes visible. With `deep_samples`, the pixel's fragments that took part are
+// that never becomes visible. A growing window (b > 0) needs depths >= 0. With `deep_samples`, the pixel's fragments that took part are
 // appended to it in depth order as deep samples (c''_i, α_i, z_i). Throws std::invalid_argument on invalid settings, a depth that
 // is NaN or infinite, or more than 2^32 - 1 fragments.
 MixedOrderPixel mixed_order_composite(const MixedOrderFragment* fragments, size_t count,

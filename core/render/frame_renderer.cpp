@@ -33,6 +33,7 @@ namespace {
 MixedOrderSettings mixed_order_settings(const RenderSettings& settings) {
   MixedOrderSettings s;
   s.paint_order_window = settings.paint_order_window;
+  s.paint_order_window_growth = settings.paint_order_window_growth;
   s.smoothing = settings.smoothing;
   // The early-out at the transmittance where the front-to-back compositor stops.
   s.opaque_transmittance = kOpaqueTransmittance;

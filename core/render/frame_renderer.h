@@ -35,6 +35,7 @@ struct RenderSettings {
   CompositeMethod method = CompositeMethod::DepthOffset;
   double depth_offset_per_stroke = 1e-5;  // c of Eq. 2.3, scene units per stroke number
   double paint_order_window = 0.05;       // d of §2.2.5, scene units, > 0 (mixed order)
+  double paint_order_window_growth = 0.0; // b of d(z) = d + b z, in [0, 1) (mixed order)
   double smoothing = 0.5;                 // γ of §2.2.5, in (0, 1] (mixed order)
   // Bytes that the tile A-buffers of all threads may hold together (mixed order and depth
   // only): a tile whose fragments might not fit its share is split into smaller parts.

@@ -48,3 +48,18 @@ def test_paint_order_window_reaches_the_renderer(scene, tmp_path):
     far = render_to(scene, str(tmp_path / "large_window.exr"))[60, 80]
     assert near[0] > 0.9 and near[2] < 0.1   # the front (red) wall
     assert far[2] > 0.9 and far[0] < 0.1     # the later (blue) wall
+
+
+def test_window_growth_reaches_the_renderer(scene, tmp_path):
+    # The walls of the test above, 1 unit apart at 4.5 and 5.5 units from the camera: a window
+    # that grows by 0.6 per unit of depth (2.75 wide at 4.5) holds both over the whole of a
+    # narrow box filter, so paint order shows the later one.
+    add_camera(scene)
+    add_wall_of_strokes(scene, color=(1.0, 0.0, 0.0), y=-0.5)
+    add_wall_of_strokes(scene, color=(0.0, 0.0, 1.0), y=0.5)
+    scene.impasto.method = 'MIXED_ORDER'
+    scene.impasto.paint_order_window = 0.05
+    scene.impasto.paint_order_window_growth = 0.6
+    scene.impasto.smoothing = 0.1
+    pixel = render_to(scene, str(tmp_path / "growing.exr"))[60, 80]
+    assert pixel[2] > 0.9 and pixel[0] < 0.1

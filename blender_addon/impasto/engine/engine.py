@@ -110,7 +110,9 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
             canvas_texture=brush_export.canvas_texture(settings),
             settings=impasto.RenderSettings(
                 method=settings.method, depth_offset_per_stroke=settings.depth_offset_per_stroke,
-                paint_order_window=settings.paint_order_window, smoothing=settings.smoothing,
+                paint_order_window=settings.paint_order_window,
+                paint_order_window_growth=settings.paint_order_window_growth,
+                smoothing=settings.smoothing,
                 fragment_memory_budget=settings.fragment_memory_budget_mib << 20,
                 tile_size=settings.tile_size, background=background, deep_samples=write_deep),
             window=(x0, y0, width, height))

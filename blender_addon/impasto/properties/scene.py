@@ -30,6 +30,13 @@ class IMPASTO_PG_render_settings(bpy.types.PropertyGroup):
                     "order; farther apart they composite in depth order",
         default=0.05, min=1e-6, soft_max=1.0, precision=4, step=0.1, subtype='DISTANCE',
     )
+    paint_order_window_growth: bpy.props.FloatProperty(
+        name="Window Growth",
+        description="How much the paint order window widens per unit of depth from the "
+                    "camera (the window at depth z is window + growth x z): with perspective, "
+                    "far surfaces pack more depth into a pixel",
+        default=0.0, min=0.0, max=0.99, precision=3, subtype='FACTOR',
+    )
     smoothing: bpy.props.FloatProperty(
         name="Smoothing",
         description="Width of the blend between paint order and depth order, as a fraction "

@@ -49,6 +49,7 @@ class IMPASTO_PT_render_settings(ImpastoRenderPanel, bpy.types.Panel):
             layout.prop(settings, "depth_offset_per_stroke")
         else:
             layout.prop(settings, "paint_order_window")
+            layout.prop(settings, "paint_order_window_growth")
             layout.prop(settings, "smoothing")
             layout.prop(settings, "fragment_memory_budget_mib")
             layout.prop(settings, "use_deep_output")

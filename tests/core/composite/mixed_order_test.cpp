@@ -47,18 +47,21 @@ std::vector<size_t> paint_order(const Fragments& fragments) {
 }
 
 // C of §2.2.5 written from the definitions: S(z) evaluated by brute force on every piece
-// between the sorted breakpoints z_i ± d/2, z_i ± γd/2 (where it is constant), the box filter
-// integrated exactly piece by piece, then c''_i = c'_i α_i / α'_i composited in depth order.
-// `depth_only` makes S the plain sum of the window's fragments.
+// between the sorted breakpoints (where fragments enter and leave the window, z_i ± d/2, and
+// box filters open and close, z_i ± γd/2, where S is constant), the box filter integrated
+// exactly piece by piece, then c''_i = c'_i α_i / α'_i composited in depth order.
+// `depth_only` makes S the plain sum of the window's fragments. With `growth` b the window is
+// d(z) = d + b z: S(z) holds the fragments within d(z)/2 of z, fragment i's box is γ d(z_i).
 Rgba reference_composite(const Fragments& fragments, double d, double gamma,
-                         bool depth_only = false) {
+                         bool depth_only = false, double growth = 0.0) {
   const std::vector<size_t> paint = paint_order(fragments);
+  const auto window = [&](double z) { return d + growth * z; };
   const auto S = [&](double z) {
     Rgba s;
     // Paint order with later strokes on top: composite from the latest stroke down.
     for (auto it = paint.rbegin(); it != paint.rend(); ++it) {
       const MixedOrderFragment& f = fragments[*it];
-      if (!(z - d / 2 < f.depth && f.depth < z + d / 2)) continue;
+      if (!(z - window(z) / 2 < f.depth && f.depth < z + window(z) / 2)) continue;
       if (depth_only) {
         for (int k = 0; k < 3; ++k) s.c[k] += f.color[k];
         s.a += f.alpha;
@@ -69,11 +72,14 @@ Rgba reference_composite(const Fragments& fragments, double d, double gamma,
     return s;
   };
   std::vector<double> breaks;
-  for (const MixedOrderFragment& f : fragments)
-    for (const double offset : {d / 2, gamma * d / 2}) {
-      breaks.push_back(double(f.depth) - offset);
-      breaks.push_back(double(f.depth) + offset);
-    }
+  for (const MixedOrderFragment& f : fragments) {
+    const double z = f.depth;
+    // z' + d(z')/2 = z and z' - d(z')/2 = z: where the window's ends pass the fragment.
+    breaks.push_back((z - d / 2) / (1 + growth / 2));
+    breaks.push_back((z + d / 2) / (1 - growth / 2));
+    breaks.push_back(z - gamma * window(z) / 2);
+    breaks.push_back(z + gamma * window(z) / 2);
+  }
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
   std::vector<Rgba> pieces;
@@ -88,13 +94,14 @@ Rgba reference_composite(const Fragments& fragments, double d, double gamma,
   for (const size_t i : depth_order) {
     const MixedOrderFragment& f = fragments[i];
     if (f.alpha == 0.0f) continue;
-    const double lo = double(f.depth) - gamma * d / 2, hi = double(f.depth) + gamma * d / 2;
+    const double box = gamma * window(f.depth);
+    const double lo = double(f.depth) - box / 2, hi = double(f.depth) + box / 2;
     Rgba replacement;
     for (size_t k = 0; k < pieces.size(); ++k) {
       const double overlap = std::min(hi, breaks[k + 1]) - std::max(lo, breaks[k]);
       if (overlap <= 0.0) continue;
-      for (int c = 0; c < 3; ++c) replacement.c[c] += pieces[k].c[c] * overlap / (gamma * d);
-      replacement.a += pieces[k].a * overlap / (gamma * d);
+      for (int c = 0; c < 3; ++c) replacement.c[c] += pieces[k].c[c] * overlap / box;
+      replacement.a += pieces[k].a * overlap / box;
     }
     for (int c = 0; c < 3; ++c)
       result.c[c] += transmittance * replacement.c[c] * f.alpha / replacement.a;
@@ -449,6 +456,57 @@ TEST(MixedOrder, InvalidSettingsAndDepthsThrow) {
     EXPECT_THROW(depth_only_composite(bad.data(), bad.size(), MixedOrderSettings{}, workspace),
                  std::invalid_argument);
   }
+}
+
+TEST(MixedOrder, WindowGrowingWithDepthEqualsItsDefinition) {
+  // d(z) = d + b z on pixels at depth 1 .. 1.6: the window there is 1.4 to 2.4 times d at
+  // b = 0.05, and up to 20 times at b = 0.9.
+  std::mt19937 rng(21);
+  const double d = 0.05;
+  for (const double growth : {0.05, 0.3, 0.9}) {
+    for (int pixel = 0; pixel < 6; ++pixel) {
+      const double gamma = pixel % 2 ? 0.5 : 1.0;
+      const Fragments fragments = random_pixel(rng, 150 + 20 * pixel, d);
+      MixedOrderSettings settings = exact_settings(d, gamma);
+      settings.paint_order_window_growth = growth;
+      for (const bool depth_only : {false, true})
+        EXPECT_LT(max_difference(fast(fragments, settings, depth_only),
+                                 reference_composite(fragments, d, gamma, depth_only, growth)),
+                  kFastTolerance)
+            << "growth " << growth << " pixel " << pixel;
+      // The early-out keeps its bound with the growing window too.
+      MixedOrderSettings early = settings;
+      early.opaque_transmittance = 1e-2;
+      EXPECT_LE(max_difference(fast(fragments, early), fast(fragments, settings)), 1e-2 + 1e-6);
+    }
+  }
+}
+
+TEST(MixedOrder, GrowingWindowTurnsDistantSeparationIntoPaintOrder) {
+  // Two fragments 0.3 apart at depth 10, the nearer painted first: depth order with d = 0.05,
+  // paint order (the later, farther one on top) once d(10) = 0.05 + 0.2 * 10 spans them.
+  const Fragments fragments{{Vec3f(0.9f, 0.0f, 0.0f), 0.9f, 10.0f, 0},
+                            {Vec3f(0.0f, 0.0f, 0.9f), 0.9f, 10.3f, 1}};
+  MixedOrderSettings settings = exact_settings(0.05, 0.5);
+  const Rgba constant = fast(fragments, settings);
+  settings.paint_order_window_growth = 0.2;
+  const Rgba growing = fast(fragments, settings);
+  EXPECT_GT(constant.c[0], 0.85);  // red, in front, on top
+  EXPECT_LT(constant.c[2], 0.1);
+  EXPECT_GT(growing.c[2], 0.85);   // blue, painted later, on top
+  EXPECT_LT(growing.c[0], 0.12);   // (pure paint order: 0.9 and 0.09)
+}
+
+TEST(MixedOrder, GrowingWindowRejectsItsBadInput) {
+  MixedOrderWorkspace workspace;
+  MixedOrderSettings settings;
+  settings.paint_order_window_growth = 1.0;  // the Lipschitz condition needs b < 1
+  EXPECT_THROW(mixed_order_composite(nullptr, 0, settings, workspace), std::invalid_argument);
+  settings.paint_order_window_growth = -0.1;
+  EXPECT_THROW(mixed_order_composite(nullptr, 0, settings, workspace), std::invalid_argument);
+  settings.paint_order_window_growth = 0.5;
+  const Fragments behind_camera{{Vec3f(0.5f), 0.5f, -1.0f, 0}};
+  EXPECT_THROW(mixed_order_composite(behind_camera.data(), 1, settings, workspace), std::invalid_argument);
 }
 
 }  // namespace
