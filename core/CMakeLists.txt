@@ -14,6 +14,12 @@ add_library(impasto_core
   composite/a_buffer.cpp
   canvas/canvas_field.cpp
   render/frame_renderer.cpp
+  embedding/view_ray.cpp
+  embedding/analytic_fields.cpp
+  embedding/embedding_objective.cpp
+  embedding/embedding_initialization.cpp
+  embedding/stroke_refinement.cpp
+  embedding/embedding_tools.cpp
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc

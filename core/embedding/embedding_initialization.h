@@ -1,0 +1,43 @@
+#pragma once
+// Initial depths for the embedding (thesis §3.3.5): sphere tracing to the target level set,
+// and the rules that give depths to the points whose rays miss it (off its silhouette).
+#include "canvas/canvas_field.h"
+#include "embedding/view_ray.h"
+
+#include <vector>
+
+namespace impasto {
+
+// Where a ray met the level set, or how close it came.
+struct LevelTrace {
+  bool hit = false;         // the ray reached the level set within its [t_near, t_far]
+  double t = 0.0;           // first t on the level set (hit), else closest_t
+  double closest_t = 0.0;   // t where |f - level| was smallest along the march
+  double closest_distance = 0.0;  // that smallest |f - level|, field units
+  int queries = 0;          // field evaluations made
+};
+
+struct TraceSettings {
+  double tolerance = 1e-6;  // |f - level| counted as on the level set, field units
+  int max_steps = 256;      // sphere-tracing steps before the ray counts as a miss
+};
+
+// Sphere tracing (Hart 1996) from ray.t_near in steps of |f - level| / L (L the field's
+// Lipschitz bound) until |f - level| <= tolerance or t passes ray.t_far. Also records the
+// closest approach, which the hair and feather tools take as "the closest approximation" of
+// an end point whose ray misses its level (§3.3.5).
+LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double level,
+                          const TraceSettings& settings);
+
+// Depths for every point of a stroke from its traces (§3.3.5): a hit keeps its t; a run of
+// consecutive misses next to hits at both ends gets the hits' t interpolated linearly in
+// `arc` (any increasing parameter along the stroke, e.g. 2D arc length); a run next to one
+// hit copies that hit's t; when every point misses, all take the smallest closest-approach t
+// of any point. This last rule reads "the smallest t-value encountered during ray marching"
+// as the smallest of the points' closest-approach depths: the first t of every march is the
+// same near-plane depth, which would place the stroke on the near plane.
+// `traces` and `arc` have one entry per point (at least one).
+std::vector<double> fill_missed_depths(const std::vector<LevelTrace>& traces,
+                                       const std::vector<double>& arc);
+
+}  // namespace impasto

@@ -1,0 +1,116 @@
+#include "embedding/embedding_objective.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace impasto {
+
+EmbeddingObjective::EmbeddingObjective(const CanvasField& field, std::vector<ViewRay> rays,
+                                       ObjectiveTerms terms)
+    : field_(field), rays_(std::move(rays)), terms_(std::move(terms)) {
+  const size_t n = rays_.size();
+  if (terms_.level_weight.size() != n || terms_.level.size() != n)
+    throw std::invalid_argument("objective: " + std::to_string(n) + " rays but " +
+                                std::to_string(terms_.level_weight.size()) + " level weights and " +
+                                std::to_string(terms_.level.size()) + " levels");
+  for (size_t i = 0; i < n; ++i)
+    if (!(terms_.level_weight[i] >= 0.0) || !std::isfinite(terms_.level_weight[i]) ||
+        !std::isfinite(terms_.level[i]))
+      throw std::invalid_argument("objective: level weight or level of point " +
+                                  std::to_string(i) + " is negative or not finite");
+  if (!(terms_.angle_weight >= 0.0) || !(terms_.length_weight >= 0.0) ||
+      !std::isfinite(terms_.angle_weight) || !std::isfinite(terms_.length_weight))
+    throw std::invalid_argument("objective: angle and length weights must be finite and >= 0");
+  points_.resize(n + 1);
+  point_gradient_.resize(n + 1);
+}
+
+double EmbeddingObjective::level_term(const Eigen::VectorXd& t, Eigen::VectorXd* gradient) const {
+  const int n = point_count();
+  if (gradient) gradient->setZero(n);
+  double energy = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double w = terms_.level_weight[i];
+    if (w == 0.0) continue;  // inner hair points: no field query at all
+    const FieldSample s = field_.sample(rays_[i].at(t[i]));
+    ++field_queries_;
+    const double residual = s.value - terms_.level[i];
+    energy += w * residual * residual;
+    // Eq. 3.5 and the chain rule: dE_level/dt_i = 2 w_i (f(p_i) - l_i) (grad f . d_i).
+    if (gradient) (*gradient)[i] = 2.0 * w * residual * glm::dot(s.gradient, rays_[i].direction);
+  }
+  return energy;
+}
+
+double EmbeddingObjective::angle_term(const Eigen::VectorXd& t, Eigen::VectorXd* gradient) const {
+  const int n = point_count();
+  if (gradient) gradient->setZero(n);
+  // The sequence the angles run over: p_0 (fixed, if any), then p_1..p_n.
+  const int first = terms_.fixed_first ? 1 : 0;
+  const int m = n + first;
+  if (first) points_[0] = *terms_.fixed_first;
+  for (int i = 0; i < n; ++i) points_[first + i] = rays_[i].at(t[i]);
+  for (int j = 0; j < m; ++j) point_gradient_[j] = Vec3(0.0);
+  const auto scale = [&](int j) { return j < first ? 0.0 : std::abs(t[j - first]); };
+
+  double energy = 0.0;
+  for (int k = 0; k + 2 < m; ++k) {
+    const Vec3 a = points_[k + 1] - points_[k], b = points_[k + 2] - points_[k + 1];
+    const double la = std::sqrt(glm::dot(a, a)), lb = std::sqrt(glm::dot(b, b));
+    const double tiny = 1e-12 * (1.0 + scale(k) + scale(k + 1) + scale(k + 2));
+    if (!(la > tiny) || !(lb > tiny)) continue;
+    const double inv = 1.0 / (la * lb);
+    const double D = glm::dot(a, b) * inv;
+    energy += (1.0 - D) * (1.0 - D);
+    if (!gradient) continue;
+    // dD/da = b / (|a||b|) - D a / |a|^2, dD/db = a / (|a||b|) - D b / |b|^2 (the product rule
+    // of lines 757-780, in vector form); d(1 - D)^2 = -2 (1 - D) dD (Eq. 3.7).
+    const Vec3 dD_da = b * inv - D * a / (la * la);
+    const Vec3 dD_db = a * inv - D * b / (lb * lb);
+    const double factor = -2.0 * (1.0 - D);
+    point_gradient_[k] -= factor * dD_da;
+    point_gradient_[k + 1] += factor * (dD_da - dD_db);
+    point_gradient_[k + 2] += factor * dD_db;
+  }
+  if (gradient)
+    for (int i = 0; i < n; ++i) (*gradient)[i] = glm::dot(point_gradient_[first + i], rays_[i].direction);
+  return energy;
+}
+
+double EmbeddingObjective::length_term(const Eigen::VectorXd& t, Eigen::VectorXd* gradient) const {
+  const int n = point_count();
+  if (gradient) gradient->setZero(n);
+  double energy = 0.0;
+  Vec3 previous = n > 0 ? rays_[0].at(t[0]) : Vec3(0.0);
+  for (int i = 0; i + 1 < n; ++i) {
+    const Vec3 next = rays_[i + 1].at(t[i + 1]);
+    const Vec3 segment = next - previous;
+    energy += glm::dot(segment, segment);
+    // d|p_{i+1} - p_i|^2 = 2 (p_{i+1} - p_i) . (d_{i+1} dt_{i+1} - d_i dt_i).
+    if (gradient) {
+      (*gradient)[i] -= 2.0 * glm::dot(segment, rays_[i].direction);
+      (*gradient)[i + 1] += 2.0 * glm::dot(segment, rays_[i + 1].direction);
+    }
+    previous = next;
+  }
+  return energy;
+}
+
+double EmbeddingObjective::operator()(const Eigen::VectorXd& t, Eigen::VectorXd& gradient) const {
+  gradient.setZero(point_count());
+  Eigen::VectorXd term_gradient;
+  double energy = level_term(t, &term_gradient);
+  gradient += term_gradient;
+  if (terms_.angle_weight > 0.0) {
+    energy += terms_.angle_weight * angle_term(t, &term_gradient);
+    gradient += terms_.angle_weight * term_gradient;
+  }
+  if (terms_.length_weight > 0.0) {
+    energy += terms_.length_weight * length_term(t, &term_gradient);
+    gradient += terms_.length_weight * term_gradient;
+  }
+  return energy;
+}
+
+}  // namespace impasto

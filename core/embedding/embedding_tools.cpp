@@ -1,0 +1,346 @@
+#include "embedding/embedding_tools.h"
+
+#include "base/hash_rng.h"
+#include "embedding/embedding_objective.h"
+
+#include <LBFGS.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace impasto {
+
+namespace {
+
+bool finite(const Vec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+
+// Checks the painted stroke and returns its points with consecutive duplicates merged.
+std::vector<StrokeSample> painted_samples(const Camera& camera, const PaintedStroke& stroke) {
+  const size_t n = stroke.pixel.size();
+  if (n == 0) throw std::invalid_argument("embedding: the stroke has no points");
+  if (!stroke.pressure.empty() && stroke.pressure.size() != n)
+    throw std::invalid_argument("embedding: " + std::to_string(n) + " pixels but " +
+                                std::to_string(stroke.pressure.size()) + " pressures");
+  if (!(stroke.width_px > 0.0) || !std::isfinite(stroke.width_px))
+    throw std::invalid_argument("embedding: the painted width must be positive and finite");
+  std::vector<StrokeSample> samples;
+  samples.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double pressure = stroke.pressure.empty() ? 1.0 : stroke.pressure[i];
+    if (!finite(stroke.pixel[i]))
+      throw std::invalid_argument("embedding: pixel position of point " + std::to_string(i) +
+                                  " is not finite");
+    if (!(pressure >= 0.0 && pressure <= 1.0))
+      throw std::invalid_argument("embedding: pressure of point " + std::to_string(i) +
+                                  " is outside [0, 1]");
+    if (!samples.empty() && glm::length(stroke.pixel[i] - samples.back().pixel) < 1e-6) continue;
+    samples.push_back({stroke.pixel[i], pressure, view_ray(camera, stroke.pixel[i]), {}});
+  }
+  return samples;
+}
+
+void check_finite(double value, const char* name) {
+  if (!std::isfinite(value))
+    throw std::invalid_argument(std::string("embedding: ") + name + " must be finite");
+}
+void check_weight(double value, const char* name) {
+  if (!(value >= 0.0) || !std::isfinite(value))
+    throw std::invalid_argument(std::string("embedding: ") + name + " must be finite and >= 0");
+}
+
+// LBFGSpp on the free depths only; the rest stay at their initial values. Keeps the best
+// point it was asked about, so a line search that gives up (LBFGSpp throws) loses nothing.
+class Solve {
+ public:
+  Solve(const EmbeddingObjective& objective, std::vector<double> t, std::vector<bool> free)
+      : objective_(objective), full_(Eigen::Map<Eigen::VectorXd>(t.data(), Eigen::Index(t.size()))) {
+    // The solver sees E / distance^2 (the same minimiser): its stopping tests then mean the
+    // same in a scene modelled in centimetres as in one modelled in metres.
+    const double distance = std::max(full_.cwiseAbs().mean(), 1e-150);
+    energy_scale_ = 1.0 / (distance * distance);
+    for (size_t i = 0; i < free.size(); ++i)
+      if (free[i]) free_index_.push_back(int(i));
+    full_gradient_.resize(full_.size());
+  }
+
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
+    for (size_t k = 0; k < free_index_.size(); ++k) full_[free_index_[k]] = x[Eigen::Index(k)];
+    const double energy = energy_scale_ * objective_(full_, full_gradient_);
+    gradient.resize(x.size());
+    for (size_t k = 0; k < free_index_.size(); ++k)
+      gradient[Eigen::Index(k)] = energy_scale_ * full_gradient_[free_index_[k]];
+    if (std::isfinite(energy) && gradient.allFinite() && energy < best_energy_)
+      best_energy_ = energy, best_ = x;
+    return std::isfinite(energy) ? energy : std::numeric_limits<double>::infinity();
+  }
+
+  // Minimises; returns the iterations used and leaves the depths in *t.
+  int run(const SolverSettings& settings, std::vector<double>* t) {
+    int iterations = 0;
+    if (!free_index_.empty()) {
+      Eigen::VectorXd x(Eigen::Index(free_index_.size()));
+      for (size_t k = 0; k < free_index_.size(); ++k) x[Eigen::Index(k)] = full_[free_index_[k]];
+      LBFGSpp::LBFGSParam<double> param;
+      const double distance = 1.0 / std::sqrt(energy_scale_);
+      param.epsilon = settings.gradient_tolerance * std::sqrt(double(x.size())) / distance;
+      param.epsilon_rel = 0.0;
+      param.past = 3;
+      param.delta = settings.relative_decrease;
+      param.max_iterations = settings.max_iterations;
+      param.max_linesearch = 40;
+      param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
+      LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
+      double energy = 0.0;
+      try {
+        iterations = solver.minimize(*this, x, energy);
+      } catch (const std::exception&) {
+        // The line search found no decrease (at a kink of a C0 field, or at rounding level):
+        // the best point seen stands.
+      }
+      if (best_.size() == x.size()) x = best_;
+      for (size_t k = 0; k < free_index_.size(); ++k) full_[free_index_[k]] = x[Eigen::Index(k)];
+    }
+    t->assign(full_.data(), full_.data() + full_.size());
+    return iterations;
+  }
+
+ private:
+  const EmbeddingObjective& objective_;
+  Eigen::VectorXd full_, full_gradient_;
+  std::vector<int> free_index_;
+  double energy_scale_ = 1.0;
+  double best_energy_ = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_;
+};
+
+// Minimises E over the free depths from `t`; returns the depths.
+std::vector<double> solve_depths(const CanvasField& field, const std::vector<StrokeSample>& samples,
+                                 std::vector<double> t, std::vector<bool> free,
+                                 ObjectiveTerms terms, const SolverSettings& solver,
+                                 EmbeddingStats* stats) {
+  std::vector<ViewRay> rays;
+  rays.reserve(samples.size());
+  for (const StrokeSample& s : samples) rays.push_back(s.ray);
+  const EmbeddingObjective objective(field, rays, std::move(terms));
+  Solve solve(objective, std::move(t), std::move(free));
+  stats->solver_iterations += solve.run(solver, &t);
+  stats->field_queries += objective.field_queries();
+  return t;
+}
+
+// Solves, clamps to the clipping range and writes the output stroke.
+EmbeddedStroke solve_and_emit(const CanvasField& field, const Camera& camera,
+                              const std::vector<StrokeSample>& samples, std::vector<double> t,
+                              std::vector<bool> free, ObjectiveTerms terms,
+                              const SolverSettings& solver, double width_px,
+                              EmbeddingStats* stats) {
+  t = solve_depths(field, samples, std::move(t), std::move(free), std::move(terms), solver, stats);
+
+  EmbeddedStroke out;
+  const size_t n = samples.size();
+  out.position.reserve(n), out.world_radius.reserve(n), out.pressure.reserve(n);
+  out.reference_screen.reserve(n), out.ray_parameter.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const ViewRay& ray = samples[i].ray;
+    const double ti = std::clamp(std::isfinite(t[i]) ? t[i] : samples[i].trace.t, ray.t_near, ray.t_far);
+    const Vec3 p = ray.at(ti);
+    const double depth = camera.project(p).depth;
+    out.position.push_back(p);
+    out.world_radius.push_back(0.5 * width_px / camera.pixels_per_unit(depth));
+    out.pressure.push_back(samples[i].pressure);
+    out.reference_screen.push_back(samples[i].pixel);
+    out.ray_parameter.push_back(ti);
+  }
+  return out;
+}
+
+// The temporary point p_0 of the hair (along -∇f) and feather (tangential, largest angle to
+// p_1 -> p_N) tools, at the distance of one mean segment from p_1.
+Vec3 prepended_point(const CanvasField& field, const Vec3& first, const Vec3& last,
+                     const Vec3& view_direction, int point_count, bool feather,
+                     EmbeddingStats* stats) {
+  Vec3 normal = field.sample(first).gradient;
+  ++stats->field_queries;
+  const double normal_length = glm::length(normal);
+  normal = normal_length > 0.0 ? normal / normal_length : -view_direction;
+  double spacing = glm::length(last - first) / std::max(point_count - 1, 1);
+  if (!(spacing > 0.0)) spacing = 1e-3 * (1.0 + glm::length(first));
+  if (!feather) return first - spacing * normal;
+  // The unit tangent u with the smallest u . (p_N - p_1): minus the chord's tangential part.
+  const Vec3 chord = last - first;
+  Vec3 tangent = chord - glm::dot(chord, normal) * normal;
+  double tangent_length = glm::length(tangent);
+  if (!(tangent_length > 1e-12 * (1.0 + glm::length(chord)))) {
+    tangent = glm::cross(normal, view_direction);  // chord along the normal: any tangent
+    tangent_length = glm::length(tangent);
+    if (!(tangent_length > 0.0)) tangent = glm::cross(normal, Vec3(1, 0, 0)), tangent_length = glm::length(tangent);
+    if (!(tangent_length > 0.0)) tangent = glm::cross(normal, Vec3(0, 1, 0)), tangent_length = glm::length(tangent);
+  }
+  return first - spacing * tangent / tangent_length;
+}
+
+// Coarse-to-fine initial depths: points held by the angle and length terms alone (inner hair
+// points, level-set points off the silhouette) converge slowly under L-BFGS, more so the more
+// points there are (the angle term is quartic near straight). Solving every other point
+// first, recursively down to a few points, and interpolating the result into the points
+// marked `replace` gives the full solve a start near its optimum. `free` marks variables.
+// Used for the hair and feather tools (5-10x faster there).
+std::vector<double> coarse_to_fine_depths(const CanvasField& field,
+                                          const std::vector<StrokeSample>& samples,
+                                          const std::vector<double>& arc, std::vector<double> t,
+                                          const std::vector<bool>& free,
+                                          const std::vector<bool>& replace,
+                                          const ObjectiveTerms& terms,
+                                          const SolverSettings& solver, EmbeddingStats* stats) {
+  const int n = int(samples.size());
+  if (n <= 9) return t;
+  std::vector<int> keep;
+  for (int i = 0; i < n; i += 2) keep.push_back(i);
+  if (keep.back() != n - 1) keep.push_back(n - 1);
+  std::vector<StrokeSample> coarse;
+  std::vector<double> coarse_arc, coarse_t;
+  std::vector<bool> coarse_free, coarse_replace;
+  ObjectiveTerms coarse_terms;
+  coarse_terms.angle_weight = terms.angle_weight;
+  coarse_terms.length_weight = terms.length_weight;
+  coarse_terms.fixed_first = terms.fixed_first;
+  for (int i : keep) {
+    coarse.push_back(samples[i]), coarse_arc.push_back(arc[i]), coarse_t.push_back(t[i]);
+    coarse_free.push_back(free[i]);
+    coarse_replace.push_back(replace[i]);
+    coarse_terms.level_weight.push_back(terms.level_weight[i]);
+    coarse_terms.level.push_back(terms.level[i]);
+  }
+  coarse_t = coarse_to_fine_depths(field, coarse, coarse_arc, std::move(coarse_t), coarse_free,
+                                   coarse_replace, coarse_terms, solver, stats);
+  coarse_t = solve_depths(field, coarse, std::move(coarse_t), coarse_free, coarse_terms, solver, stats);
+  for (size_t k = 0; k + 1 < keep.size(); ++k) {
+    const int a = keep[k], b = keep[k + 1];
+    for (int i = a; i <= b; ++i) {
+      if (!replace[i]) continue;
+      const double span = arc[b] - arc[a];
+      const double f = span > 0.0 ? (arc[i] - arc[a]) / span : 0.5;
+      t[i] = (1.0 - f) * coarse_t[k] + f * coarse_t[k + 1];
+    }
+  }
+  return t;
+}
+
+EmbeddingResult embed_cross_level(const CanvasField& field, const Camera& camera,
+                                  const PaintedStroke& stroke, const CrossLevelTool& tool,
+                                  bool feather) {
+  check_finite(tool.level_start, "level_start");
+  check_finite(tool.level_end, "level_end");
+  check_weight(tool.end_level_weight, "end_level_weight");
+  check_weight(tool.angle_weight, "angle_weight");
+  check_weight(tool.length_weight, "length_weight");
+  std::vector<StrokeSample> samples = painted_samples(camera, stroke);
+  EmbeddingResult result;
+  const int n = int(samples.size());
+
+  // §3.3.5: only the end points are traced, to their levels (or their closest approach).
+  samples[0].trace = trace_to_level(field, samples[0].ray, tool.level_start, tool.trace);
+  result.stats.field_queries += samples[0].trace.queries;
+  if (n > 1) {
+    samples[n - 1].trace = trace_to_level(field, samples[n - 1].ray, tool.level_end, tool.trace);
+    result.stats.field_queries += samples[n - 1].trace.queries;
+  }
+  // Inner points: t interpolated linearly (in 2D arc length) between the ends.
+  std::vector<double> arc(n, 0.0);
+  for (int i = 1; i < n; ++i) arc[i] = arc[i - 1] + glm::length(samples[i].pixel - samples[i - 1].pixel);
+  std::vector<double> t(n);
+  const double t_first = samples[0].trace.t, t_last = samples[n - 1].trace.t;
+  for (int i = 0; i < n; ++i) {
+    const double f = arc[n - 1] > 0.0 ? arc[i] / arc[n - 1] : 0.0;
+    t[i] = (1.0 - f) * t_first + f * t_last;
+  }
+
+  ObjectiveTerms terms;
+  terms.level_weight.assign(n, 0.0);
+  terms.level.assign(n, tool.level_start);
+  terms.level_weight[0] = terms.level_weight[n - 1] = tool.end_level_weight;
+  terms.level[n - 1] = n > 1 ? tool.level_end : tool.level_start;
+  terms.angle_weight = tool.angle_weight;
+  terms.length_weight = tool.length_weight;
+  std::vector<bool> free(n, true);
+  if (tool.pin_reached_ends) {
+    // A pinned end's level term is a constant: weight 0 spares its field queries.
+    if (samples[0].trace.hit) free[0] = false, terms.level_weight[0] = 0.0;
+    if (n > 1 && samples[n - 1].trace.hit) free[n - 1] = false, terms.level_weight[n - 1] = 0.0;
+  }
+  if (n > 1)
+    terms.fixed_first = prepended_point(field, samples[0].ray.at(t[0]), samples[n - 1].ray.at(t[n - 1]),
+                                        samples[0].ray.direction, n, feather, &result.stats);
+  t = coarse_to_fine_depths(field, samples, arc, std::move(t), free, free, terms, tool.solver,
+                            &result.stats);
+  result.strokes.push_back(solve_and_emit(field, camera, samples, std::move(t), std::move(free),
+                                          std::move(terms), tool.solver, stroke.width_px,
+                                          &result.stats));
+  return result;
+}
+
+}  // namespace
+
+EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
+                                const PaintedStroke& stroke, const LevelSetTool& tool) {
+  check_finite(tool.level, "level");
+  check_finite(tool.offset_amplitude, "offset_amplitude");
+  check_weight(tool.level_weight, "level_weight");
+  check_weight(tool.angle_weight, "angle_weight");
+  check_weight(tool.length_weight, "length_weight");
+  std::vector<StrokeSample> samples = painted_samples(camera, stroke);
+  EmbeddingResult result;
+
+  // Random level offsets (§3.3.3): stream 0 draws the stroke's, stream 1 the points'.
+  const double amplitude = tool.offset_mode == LevelOffsetMode::None ? 0.0 : tool.offset_amplitude;
+  const double stroke_level =
+      tool.level + (tool.offset_mode == LevelOffsetMode::PerStroke
+                        ? amplitude * HashRng(tool.seed, 0).symmetric(0) : 0.0);
+  const HashRng point_offsets(tool.seed, 1);
+
+  // §3.3.5: sphere tracing to the stroke's level (per-point offsets act in the solve only, so
+  // that the refinement sees the level set and not the noise).
+  for (StrokeSample& s : samples) {
+    s.trace = trace_to_level(field, s.ray, stroke_level, tool.trace);
+    result.stats.field_queries += s.trace.queries;
+  }
+  std::vector<std::vector<StrokeSample>> pieces;
+  if (tool.refine)
+    pieces = refine_stroke(field, camera, std::move(samples), stroke_level, tool.trace,
+                           tool.refinement, &result.stats.field_queries);
+  else
+    pieces.push_back(std::move(samples));
+
+  uint64_t point_number = 0;  // counts output points across pieces for the per-point offsets
+  for (const std::vector<StrokeSample>& piece : pieces) {
+    const size_t n = piece.size();
+    ObjectiveTerms terms;
+    terms.level_weight.assign(n, tool.level_weight);
+    terms.level.assign(n, stroke_level);
+    if (tool.offset_mode == LevelOffsetMode::PerPoint)
+      for (size_t i = 0; i < n; ++i) terms.level[i] += amplitude * point_offsets.symmetric(point_number++);
+    terms.angle_weight = tool.angle_weight;
+    terms.length_weight = tool.length_weight;
+    // (Coarse-to-fine starts, as for hair, did not help here: the off-silhouette runs take
+    // as many iterations on every level.)
+    result.strokes.push_back(solve_and_emit(field, camera, piece, initial_depths(piece),
+                                            std::vector<bool>(n, true), std::move(terms),
+                                            tool.solver, stroke.width_px, &result.stats));
+  }
+  return result;
+}
+
+EmbeddingResult embed_hair(const CanvasField& field, const Camera& camera,
+                           const PaintedStroke& stroke, const CrossLevelTool& tool) {
+  return embed_cross_level(field, camera, stroke, tool, false);
+}
+
+EmbeddingResult embed_feather(const CanvasField& field, const Camera& camera,
+                              const PaintedStroke& stroke, const CrossLevelTool& tool) {
+  return embed_cross_level(field, camera, stroke, tool, true);
+}
+
+}  // namespace impasto

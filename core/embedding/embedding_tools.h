@@ -1,0 +1,107 @@
+#pragma once
+// The embedding tools of thesis §3.3.3: a stroke painted in 2D gets depths along its view rays
+// by minimising the objective of §3.3.1 (embedding_objective.h) with L-BFGS (LBFGSpp), from
+// the initialisation of §3.3.5, after the refinement of §3.3.6 (level set tool).
+//
+//   level set: w_level = 1, w_angle = 0.1, w_length = 0 on every point, level l (plus an
+//              optional random offset per stroke or per point)
+//   hair:      end points on l_start / l_end (w_level = 1), inner points w_level = 0,
+//              w_angle = 1, w_length = 0.05, a fixed point prepended along -∇f at p_1
+//   feather:   the same, the prepended point tangential to the level set at p_1, in the
+//              tangent direction with the largest angle to p_1 -> p_N
+//
+// Every output point lies on the view ray of its 2D position, so it projects back to where it
+// was painted in the painting camera.
+#include "base/camera.h"
+#include "canvas/canvas_field.h"
+#include "embedding/stroke_refinement.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace impasto {
+
+// A stroke as painted: frame pixels of the painting camera (Camera::project's convention,
+// origin at the bottom-left), pen pressure, painted width.
+struct PaintedStroke {
+  std::vector<Vec2> pixel;      // p-hat_i, at least one
+  std::vector<double> pressure; // in [0, 1], one per pixel, or empty for all 1
+  double width_px = 10.0;       // rho, the painted screen width in pixels (> 0)
+};
+
+// An embedded stroke in the per-point form of core/stroke/strokes.h.
+struct EmbeddedStroke {
+  std::vector<Vec3> position;          // p_i, world space
+  std::vector<double> world_radius;    // r_i = (width_px / 2) / pixels-per-unit at p_i's depth
+  std::vector<double> pressure;        // painted, interpolated for refined points
+  std::vector<Vec2> reference_screen;  // the 2D position p_i was embedded from, pixels
+  std::vector<double> ray_parameter;   // t_i, distance along the view ray
+};
+
+struct EmbeddingStats {
+  long field_queries = 0;    // sample() calls: tracing, refinement and optimisation
+  int solver_iterations = 0; // L-BFGS iterations, summed over the output strokes
+};
+
+struct EmbeddingResult {
+  std::vector<EmbeddedStroke> strokes;  // one, or more where inner silhouettes cut the stroke
+  EmbeddingStats stats;
+};
+
+struct SolverSettings {
+  int max_iterations = 100;  // L-BFGS iterations
+  // Stop when |∇E| <= gradient_tolerance * sqrt(n) * (mean initial t): scaled by the stroke's
+  // distance so that a scene modelled in centimetres converges like one in metres (the level
+  // term's gradient is 2 (f - l) (∇f . d), so this bounds |f - l| near 1e-7 of the distance).
+  double gradient_tolerance = 1e-7;
+  // Or when E / (mean t)^2 decreased by less than this (relative to max(1, E / (mean t)^2))
+  // over 3 iterations.
+  double relative_decrease = 1e-8;
+};
+
+enum class LevelOffsetMode { None, PerStroke, PerPoint };
+
+struct LevelSetTool {
+  double level = 0.0;          // l, field units
+  double level_weight = 1.0;   // w_level
+  double angle_weight = 0.1;   // w_angle
+  double length_weight = 0.0;  // w_length
+  // Fuzzy embedding (§3.3.3): the target level moves by offset_amplitude * u, u uniform in
+  // [-1, 1), drawn from `seed` once per stroke or once per output point (deterministic).
+  LevelOffsetMode offset_mode = LevelOffsetMode::None;
+  double offset_amplitude = 0.0;
+  uint64_t seed = 0;
+  bool refine = true;
+  RefinementSettings refinement;
+  TraceSettings trace;
+  SolverSettings solver;
+};
+
+struct CrossLevelTool {
+  double level_start = 0.0;       // l_start, where p_1 lies
+  double level_end = 0.1;         // l_end, where p_N lies
+  double end_level_weight = 1.0;  // w_level of the end points (inner points: 0)
+  double angle_weight = 1.0;
+  double length_weight = 0.05;
+  // An end point whose ray reaches its level is held there (the text's "constrained to lie on
+  // these prescribed levels"); otherwise it is free, pulled by w_level from the closest
+  // approximation. false: both ends always free with weight end_level_weight.
+  bool pin_reached_ends = true;
+  TraceSettings trace;
+  SolverSettings solver;
+};
+
+// The three tools. Each validates its input and throws std::invalid_argument naming the
+// problem (no points, non-finite pixel or pressure, pressure outside [0, 1], non-positive
+// width, non-finite level, negative weight). Consecutive pixels closer than 1e-6 px are merged
+// (a zero-length stroke becomes a single point). Strokes entirely off the silhouette get the
+// depths of fill_missed_depths and stay finite. Depths are clamped to the camera's clipping
+// range after the solve.
+EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
+                                const PaintedStroke& stroke, const LevelSetTool& tool);
+EmbeddingResult embed_hair(const CanvasField& field, const Camera& camera,
+                           const PaintedStroke& stroke, const CrossLevelTool& tool);
+EmbeddingResult embed_feather(const CanvasField& field, const Camera& camera,
+                              const PaintedStroke& stroke, const CrossLevelTool& tool);
+
+}  // namespace impasto

@@ -1,0 +1,119 @@
+// scripts/bench embedding_tools: the level set, hair and feather tools (thesis §3.3.3) on
+// 200-point strokes, one core. Goal: <= 2 ms per stroke with the proxy's mesh distance.
+// Two fields: the analytic sphere (a few ns per query) and the same sphere at about 0.5 us per
+// query (a union with 45 concentric inner spheres that never win the minimum), the cost the
+// Embree mesh distance had on this machine (METHODS.md: 750k queries/s). Prints "name: value"
+// lines: medians over the strokes, and field queries per stroke to scale to other costs.
+#include "embedding/analytic_fields.h"
+#include "embedding/embedding_tools.h"
+#include "median_seconds.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace impasto;
+
+namespace {
+
+Camera bench_camera() {
+  BlenderCameraParams p;
+  p.world_from_camera = Mat4(1.0);
+  p.world_from_camera[3] = Vec4(0.0, 0.0, 5.0, 1.0);
+  p.resolution_x = 1280;
+  p.resolution_y = 720;
+  p.clip_start = 0.1;
+  p.clip_end = 100.0;
+  return Camera::from_blender(p);
+}
+
+// A 200-point wavy stroke from `start` in direction `angle`, `length` pixels long.
+PaintedStroke wavy_stroke(std::mt19937& rng, const Vec2& start, double angle, double length) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Vec2 along(std::cos(angle), std::sin(angle)), across(-along.y, along.x);
+  const double amplitude = 0.1 * length * u(rng), waves = 0.5 + 1.5 * u(rng);
+  PaintedStroke s;
+  for (int i = 0; i < 200; ++i) {
+    const double f = i / 199.0;
+    s.pixel.push_back(start + f * length * along +
+                      amplitude * std::sin(6.283185307179586 * waves * f) * across);
+    s.pressure.push_back(0.5 + 0.5 * std::sin(3.14159 * f));
+  }
+  s.width_px = 12.0;
+  return s;
+}
+
+struct Measured {
+  double median_ms;
+  double queries;
+};
+
+Measured measure(const std::vector<PaintedStroke>& strokes,
+                 const std::function<EmbeddingResult(const PaintedStroke&)>& embed) {
+  std::vector<double> ms;
+  double queries = 0.0;
+  for (const PaintedStroke& s : strokes) {
+    long q = 0;
+    ms.push_back(1e3 * bench::median_seconds(3, [&] { q = embed(s).stats.field_queries; }));
+    queries += double(q);
+  }
+  std::sort(ms.begin(), ms.end());
+  return {ms[ms.size() / 2], queries / double(strokes.size())};
+}
+
+}  // namespace
+
+int main() {
+  const Camera camera = bench_camera();
+  const SphereField sphere(Vec3(0.0), 1.0);
+  std::vector<SphereField> layers{sphere};
+  for (int k = 0; k < 45; ++k) layers.emplace_back(Vec3(0.0), 0.01 + 0.01 * k);
+  const SphereUnionField costly(layers);
+
+  // Field query cost, measured.
+  double sink = 0.0;
+  const auto query_ns = [&](const CanvasField& field) {
+    const int count = 200000;
+    return 1e9 / count * bench::median_seconds(5, [&] {
+      for (int i = 0; i < count; ++i) sink += field.value(Vec3(0.3 + 1e-6 * i, 0.2, 1.1));
+    });
+  };
+
+  // Strokes: inside the silhouette (the sphere is about 280 px across at this distance),
+  // leaving it, and hairs / feathers from the surface outwards.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Vec2 centre(640.0, 360.0);
+  const double radius_px = camera.project(Vec3(1.0, 0.0, 0.0)).pixel.x - centre.x;
+  std::vector<PaintedStroke> inside, leaving, hairs;
+  for (int k = 0; k < 40; ++k) {
+    const double a = 6.283185307179586 * u(rng);
+    inside.push_back(wavy_stroke(rng, centre - 0.5 * radius_px * Vec2(std::cos(a), std::sin(a)), a, radius_px));
+    leaving.push_back(wavy_stroke(rng, centre + 0.3 * radius_px * Vec2(std::cos(a), std::sin(a)), a, 1.2 * radius_px));
+    hairs.push_back(wavy_stroke(rng, centre + 0.5 * radius_px * Vec2(std::cos(a), std::sin(a)), a + 0.5 * (u(rng) - 0.5), 0.4 * radius_px));
+  }
+  CrossLevelTool cross;
+  cross.level_start = 0.0;
+  cross.level_end = 0.3;
+
+  const struct { const char* suffix; const CanvasField* field; } fields[] = {{"", &sphere}, {"_mesh_cost", &costly}};
+  for (const auto& [suffix, field] : fields) {
+    const std::string s = suffix;
+    std::printf("field%s_query_ns: %.1f\n", suffix, query_ns(*field));
+    const auto report = [&](const std::string& name, const Measured& m) {
+      std::printf("%s%s_ms: %.3f\n", name.c_str(), s.c_str(), m.median_ms);
+      std::printf("%s%s_queries: %.0f\n", name.c_str(), s.c_str(), m.queries);
+    };
+    report("embed_level_set", measure(inside, [&](const PaintedStroke& p) { return embed_level_set(*field, camera, p, {}); }));
+    report("embed_level_set_leaving", measure(leaving, [&](const PaintedStroke& p) { return embed_level_set(*field, camera, p, {}); }));
+    report("embed_hair", measure(hairs, [&](const PaintedStroke& p) { return embed_hair(*field, camera, p, cross); }));
+    report("embed_feather", measure(hairs, [&](const PaintedStroke& p) { return embed_feather(*field, camera, p, cross); }));
+  }
+  if (sink == 12345.0) std::printf("\n");
+  return 0;
+}
