@@ -326,9 +326,20 @@ EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
     terms.length_weight = tool.length_weight;
     // (Coarse-to-fine starts, as for hair, did not help here: the off-silhouette runs take
     // as many iterations on every level.)
+    std::vector<bool> free(n, true);
+    if (tool.silhouette_margin >= 0 && tool.offset_mode != LevelOffsetMode::PerPoint) {
+      // Points from the nearest miss, forwards then backwards; no miss: all stay free.
+      std::vector<long> from_miss(n, long(n) + tool.silhouette_margin + 1);
+      for (size_t i = 0; i < n; ++i)
+        from_miss[i] = !piece[i].trace.hit ? 0 : i > 0 ? from_miss[i - 1] + 1 : from_miss[i];
+      for (size_t i = n - 1; i-- > 0;) from_miss[i] = std::min(from_miss[i], from_miss[i + 1] + 1);
+      if (from_miss[0] <= long(n))
+        for (size_t i = 0; i < n; ++i)
+          if (from_miss[i] > tool.silhouette_margin) free[i] = false, terms.level_weight[i] = 0.0;
+    }
     result.strokes.push_back(solve_and_emit(field, camera, piece, initial_depths(piece),
-                                            std::vector<bool>(n, true), std::move(terms),
-                                            tool.solver, stroke.width_px, &result.stats));
+                                            std::move(free), std::move(terms), tool.solver,
+                                            stroke.width_px, &result.stats));
   }
   return result;
 }

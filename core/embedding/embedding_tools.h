@@ -71,6 +71,12 @@ struct LevelSetTool {
   LevelOffsetMode offset_mode = LevelOffsetMode::None;
   double offset_amplitude = 0.0;
   uint64_t seed = 0;
+  // Where part of a stroke is off the silhouette, only the points off it and the points
+  // within `silhouette_margin` points of them are solved for; the others keep their traced
+  // depth, where E_level is already 0 and the angle term's pull is negligible (they are the
+  // bulk of the field queries of a full solve, and its slow convergence is off the silhouette).
+  // Negative: always solve for every point. Per-point offsets always solve for every point.
+  int silhouette_margin = 12;
   bool refine = true;
   RefinementSettings refinement;
   TraceSettings trace;

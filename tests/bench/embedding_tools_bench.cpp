@@ -1,9 +1,10 @@
 // scripts/bench embedding_tools: the level set, hair and feather tools (thesis §3.3.3) on
 // 200-point strokes, one core. Goal: <= 2 ms per stroke with the proxy's mesh distance.
 // Two fields: the analytic sphere (a few ns per query) and the same sphere at about 0.5 us per
-// query (a union with 45 concentric inner spheres that never win the minimum), the cost the
+// query (a union with 62 concentric inner spheres that never win the minimum), the cost the
 // Embree mesh distance had on this machine (METHODS.md: 750k queries/s). Prints "name: value"
-// lines: medians over the strokes, and field queries per stroke to scale to other costs.
+// lines: medians over 40 strokes of each kind, and the mean field queries per stroke to scale
+// to other query costs.
 #include "embedding/analytic_fields.h"
 #include "embedding/embedding_tools.h"
 #include "median_seconds.h"
@@ -72,7 +73,7 @@ int main() {
   const Camera camera = bench_camera();
   const SphereField sphere(Vec3(0.0), 1.0);
   std::vector<SphereField> layers{sphere};
-  for (int k = 0; k < 45; ++k) layers.emplace_back(Vec3(0.0), 0.01 + 0.01 * k);
+  for (int k = 0; k < 62; ++k) layers.emplace_back(Vec3(0.0), 0.01 + 0.01 * k);
   const SphereUnionField costly(layers);
 
   // Field query cost, measured.
