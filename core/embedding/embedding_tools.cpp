@@ -51,7 +51,43 @@ void check_weight(double value, const char* name) {
     throw std::invalid_argument(std::string("embedding: ") + name + " must be finite and >= 0");
 }
 
-// LBFGSpp on the free depths only; the rest stay at their initial values. Keeps the best
+// The hierarchical (hat-function) basis over m values: y = H x adds to each value the mean
+// of its two coarser neighbours, coarse levels first (node 0 is the coarsest; a node without a
+// right neighbour takes its left one). H is unit lower triangular, so it is invertible, and in
+// its coordinates smooth changes of a whole stroke are single variables: L-BFGS, whose
+// initial Hessian is a multiple of the identity, converges in far fewer iterations on the
+// angle term (a squared second difference, condition number ~ n^4 in plain depths).
+int coarsest_half_stride(Eigen::Index m) {
+  int h = 1;
+  while (2 * h < m) h *= 2;
+  return h;
+}
+void hierarchical_to_values(Eigen::VectorXd& y) {  // y <- H y
+  const Eigen::Index m = y.size();
+  for (int h = coarsest_half_stride(m); h >= 1; h /= 2)
+    for (Eigen::Index i = h; i < m; i += 2 * h)
+      y[i] += i + h < m ? 0.5 * (y[i - h] + y[i + h]) : y[i - h];
+}
+void values_to_hierarchical(Eigen::VectorXd& y) {  // y <- H^-1 y
+  const Eigen::Index m = y.size();
+  for (int h = 1; h <= coarsest_half_stride(m); h *= 2)
+    for (Eigen::Index i = h; i < m; i += 2 * h)
+      y[i] -= i + h < m ? 0.5 * (y[i - h] + y[i + h]) : y[i - h];
+}
+void transpose_to_hierarchical(Eigen::VectorXd& g) {  // g <- H^T g
+  const Eigen::Index m = g.size();
+  for (int h = 1; h <= coarsest_half_stride(m); h *= 2)
+    for (Eigen::Index i = h; i < m; i += 2 * h) {
+      if (i + h < m) {
+        g[i - h] += 0.5 * g[i];
+        g[i + h] += 0.5 * g[i];
+      } else {
+        g[i - h] += g[i];
+      }
+    }
+}
+
+// LBFGSpp on the free depths only, in the hierarchical basis; the rest stay at their initial values. Keeps the best
 // point it was asked about, so a line search that gives up (LBFGSpp throws) loses nothing.
 class Solve {
  public:
@@ -67,11 +103,14 @@ class Solve {
   }
 
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
-    for (size_t k = 0; k < free_index_.size(); ++k) full_[free_index_[k]] = x[Eigen::Index(k)];
+    values_ = x;
+    hierarchical_to_values(values_);
+    for (size_t k = 0; k < free_index_.size(); ++k) full_[free_index_[k]] = values_[Eigen::Index(k)];
     const double energy = energy_scale_ * objective_(full_, full_gradient_);
     gradient.resize(x.size());
     for (size_t k = 0; k < free_index_.size(); ++k)
       gradient[Eigen::Index(k)] = energy_scale_ * full_gradient_[free_index_[k]];
+    transpose_to_hierarchical(gradient);
     if (std::isfinite(energy) && gradient.allFinite() && energy < best_energy_)
       best_energy_ = energy, best_ = x;
     return std::isfinite(energy) ? energy : std::numeric_limits<double>::infinity();
@@ -83,6 +122,7 @@ class Solve {
     if (!free_index_.empty()) {
       Eigen::VectorXd x(Eigen::Index(free_index_.size()));
       for (size_t k = 0; k < free_index_.size(); ++k) x[Eigen::Index(k)] = full_[free_index_[k]];
+      values_to_hierarchical(x);
       LBFGSpp::LBFGSParam<double> param;
       const double distance = 1.0 / std::sqrt(energy_scale_);
       param.epsilon = settings.gradient_tolerance * std::sqrt(double(x.size())) / distance;
@@ -101,6 +141,7 @@ class Solve {
         // the best point seen stands.
       }
       if (best_.size() == x.size()) x = best_;
+      hierarchical_to_values(x);
       for (size_t k = 0; k < free_index_.size(); ++k) full_[free_index_[k]] = x[Eigen::Index(k)];
     }
     t->assign(full_.data(), full_.data() + full_.size());
@@ -109,7 +150,7 @@ class Solve {
 
  private:
   const EmbeddingObjective& objective_;
-  Eigen::VectorXd full_, full_gradient_;
+  Eigen::VectorXd full_, full_gradient_, values_;
   std::vector<int> free_index_;
   double energy_scale_ = 1.0;
   double best_energy_ = std::numeric_limits<double>::infinity();

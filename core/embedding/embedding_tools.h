@@ -49,7 +49,7 @@ struct EmbeddingResult {
 };
 
 struct SolverSettings {
-  int max_iterations = 100;  // L-BFGS iterations
+  int max_iterations = 60;  // L-BFGS iterations
   // Stop when |∇E| <= gradient_tolerance * sqrt(n) * (mean initial t): scaled by the stroke's
   // distance so that a scene modelled in centimetres converges like one in metres (the level
   // term's gradient is 2 (f - l) (∇f . d), so this bounds |f - l| near 1e-7 of the distance).
