@@ -19,7 +19,10 @@ struct LevelTrace {
 
 struct TraceSettings {
   double tolerance = 1e-6;  // |f - level| counted as on the level set, field units
-  int max_steps = 256;      // sphere-tracing steps before the ray counts as a miss
+  // Sphere-tracing steps before the ray counts as a miss. Rays grazing the level set near its
+  // silhouette take hundreds of steps; counted as misses, they get their neighbours' depths
+  // (§3.3.5), and refinement stops chasing the silhouette with them.
+  int max_steps = 96;
 };
 
 // Sphere tracing (Hart 1996) from ray.t_near in steps of |f - level| / L (L the field's
