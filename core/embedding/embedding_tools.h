@@ -102,7 +102,8 @@ struct CrossLevelTool {
 // width, non-finite level, negative weight). Consecutive pixels closer than 1e-6 px are merged
 // (a zero-length stroke becomes a single point). Strokes entirely off the silhouette get the
 // depths of fill_missed_depths and stay finite. Depths are clamped to the camera's clipping
-// range after the solve.
+// range after the solve. Each call is independent: calls on several threads are safe when the
+// field's sample() is.
 EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
                                 const PaintedStroke& stroke, const LevelSetTool& tool);
 EmbeddingResult embed_hair(const CanvasField& field, const Camera& camera,

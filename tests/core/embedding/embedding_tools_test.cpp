@@ -141,6 +141,31 @@ TEST(LevelSetTool, RefinementInsertsPointsOnSteepParts) {
   EXPECT_EQ(k, stroke.pixel.size());
 }
 
+TEST(LevelSetTool, RefinedPointsLieOnThePaintedCurve) {
+  const SphereField sphere(Vec3(0.0), 1.0);
+  const Camera camera = front_camera();
+  const PaintedStroke stroke = painted_line({72, 110}, {248, 130}, 12, 15.0);
+  const EmbeddingResult result = embed_level_set(sphere, camera, stroke, {});
+  ASSERT_EQ(result.strokes.size(), 1u);
+  EXPECT_GT(result.strokes[0].position.size(), stroke.pixel.size());
+  // Distance from each output point's 2D position to the painted polyline.
+  for (const Vec2& q : result.strokes[0].reference_screen) {
+    double nearest = INFINITY;
+    for (size_t i = 0; i + 1 < stroke.pixel.size(); ++i) {
+      const Vec2 a = stroke.pixel[i], d = stroke.pixel[i + 1] - a;
+      const double f = std::clamp(glm::dot(q - a, d) / glm::dot(d, d), 0.0, 1.0);
+      nearest = std::min(nearest, glm::length(a + f * d - q));
+    }
+    EXPECT_LT(nearest, 0.5);
+  }
+  // The 4-point rule has the classical weights for points evenly spaced in chord length.
+  const Vec2 a(0, 0), b(1, 0), c(1.5, std::sqrt(0.75)), d(1.5, 1.0 + std::sqrt(0.75));
+  const Vec2 classical = (9.0 * (b + c) - a - d) / 16.0;
+  EXPECT_LT(glm::length(four_point_midpoint(a, b, c, d) - classical), 1e-12);
+  const Vec2 e(0, 0), f(1, 0), g(2, 0), h(3, 0);
+  EXPECT_LT(glm::length(four_point_midpoint(e, f, g, h) - Vec2(1.5, 0)), 1e-12);
+}
+
 TEST(LevelSetTool, StrokeCrossingAnInnerSilhouetteIsCut) {
   // A small sphere in front of a large one; the stroke runs from the small one onto the large.
   const SphereField front(Vec3(-0.6, 0.0, 2.0), 0.5), back(Vec3(0.4, 0.0, -2.0), 1.6);
@@ -182,6 +207,16 @@ TEST(LevelSetTool, RandomOffsetsAreDeterministicAndBounded) {
         differs |= glm::length(a.strokes[0].position[i] - c.strokes[0].position[i]) > 1e-6;
     }
     EXPECT_TRUE(differs);
+    // Per stroke: one level for every point; per point: levels that differ along the stroke.
+    double lowest = INFINITY, highest = -INFINITY;
+    for (const Vec3& p : a.strokes[0].position)
+      lowest = std::min(lowest, sphere.value(p)), highest = std::max(highest, sphere.value(p));
+    if (mode == LevelOffsetMode::PerStroke) {
+      EXPECT_LT(highest - lowest, 2e-3);
+      EXPECT_GT(std::abs(lowest - 0.1), 1e-3);  // the offset is not zero
+    } else {
+      EXPECT_GT(highest - lowest, 0.02);
+    }
   }
 }
 
