@@ -97,3 +97,14 @@ def test_stroke_off_the_silhouette_is_finite(sphere):
     projected = camera.project(position)
     assert np.all(np.linalg.norm(projected[:, :2] - result["strokes"][0]["reference_screen"],
                                  axis=1) < 1e-3)
+
+
+@pytest.mark.parametrize("tool", ["embed_level_set", "embed_hair", "embed_feather"])
+def test_single_point_and_zero_length_strokes_give_one_point(sphere, tool):
+    camera = camera_at(eye=(0.0, 0.0, 5.0), width=320, height=240)
+    for pixels in (np.array([[170.0, 125.0]]), np.tile([150.0, 110.0], (5, 1))):
+        result = getattr(_impasto, tool)(sphere, camera, pixels, width_px=6.0)
+        position = result["strokes"][0]["position"]
+        assert position.shape == (1, 3)
+        values, _ = sphere.sample(position)
+        assert abs(values[0]) <= 1e-3
