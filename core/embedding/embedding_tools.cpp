@@ -53,7 +53,8 @@ void check_weight(double value, const char* name) {
 
 // The hierarchical (hat-function) basis over m values: y = H x adds to each value the mean
 // of its two coarser neighbours, coarse levels first (node 0 is the coarsest; a node without a
-// right neighbour takes its left one). H is unit lower triangular, so it is invertible, and in
+// right neighbour takes its left one). Ordered coarse to fine, H is unit triangular, so it is
+// invertible, and in
 // its coordinates smooth changes of a whole stroke are single variables: L-BFGS, whose
 // initial Hessian is a multiple of the identity, converges in far fewer iterations on the
 // angle term (a squared second difference, condition number ~ n^4 in plain depths).

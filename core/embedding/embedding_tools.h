@@ -48,6 +48,9 @@ struct EmbeddingResult {
   EmbeddingStats stats;
 };
 
+// L-BFGS (LBFGSpp, strong Wolfe line search) over the free depths, expressed in a
+// hierarchical hat-function basis along the stroke: the same minimiser as in plain depths,
+// reached in about a third of the iterations (the angle term is badly conditioned in t).
 struct SolverSettings {
   int max_iterations = 60;  // L-BFGS iterations
   // Stop when |∇E| <= gradient_tolerance * sqrt(n) * (mean initial t): scaled by the stroke's
