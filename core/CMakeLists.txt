@@ -14,6 +14,12 @@ add_library(impasto_core
   composite/a_buffer.cpp
   canvas/canvas_field.cpp
   render/frame_renderer.cpp
+  animation/configuration_interpolation.cpp
+  animation/temporal_keys.cpp
+  animation/closest_triangle.cpp
+  animation/skinning.cpp
+  animation/keyed_points.cpp
+  animation/shaping_tools.cpp
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc
