@@ -19,7 +19,8 @@ void blend_keyed_points(const Eigen::VectorXd& weights, const std::vector<const 
 
 // The fused frame path: posed[p] = M_p (Σ_k weights[k] slots[k][p]) with M_p of Eq. 4.1 from
 // the point's binding (made once, at rest, on the layer's unkeyed positions) and the pose's
-// vertex transforms. Each point is read and written once. Same errors as blend_keyed_points
+// vertex transforms, blended in single precision. Each point is read and written once. Same
+// errors as blend_keyed_points
 // and skin_points; n = binding.point_count().
 void pose_keyed_points(const Eigen::VectorXd& weights, const std::vector<const Vec3f*>& slots,
                        const SkinBinding& binding, const std::vector<Affine3>& transforms,

@@ -1,6 +1,7 @@
 #include "animation/skinning.h"
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <tbb/blocked_range.h>
@@ -102,20 +103,38 @@ Affine3 procrustes_rigid_motion(const Vec3* rest, const Vec3* posed, int count) 
     spread += glm::dot(r, r) + glm::dot(p, p);
   }
   if (!(spread > 0.0)) return rotation_about(glm::dmat3(1.0), rest_centre, posed_centre);
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Vector3d sigma = svd.singularValues();
-  const Eigen::Matrix3d& u = svd.matrixU();
-  const Eigen::Matrix3d& v = svd.matrixV();
-  if (!(sigma(0) > 1e-14 * spread))  // all points at their centroid in one of the poses
+  // H = U S Vᵀ, U in rest space and V in posed space. The right singular vectors come from the
+  // closed-form eigen decomposition of HᵀH (much cheaper than an iterative SVD), the left ones as
+  // u_i = H v_i / σ_i; completing both bases by cross products makes U and V proper rotations,
+  // and then V Uᵀ is the best proper rotation (the Kabsch determinant correction is built in:
+  // det H < 0 only flips the sign of the smallest σ, which tr(Q S) over SO(3) ignores at Q = I).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(h.transpose() * h);
+  const Eigen::Vector3d lambda = eigen.eigenvalues();  // ascending
+  const double sigma1 = std::sqrt(std::max(lambda(2), 0.0)), sigma2 = std::sqrt(std::max(lambda(1), 0.0));
+  if (!(sigma1 > 1e-14 * spread))  // all points at their centroid in one of the poses
     return rotation_about(glm::dmat3(1.0), rest_centre, posed_centre);
-  if (!(sigma(1) > 1e-9 * sigma(0))) {
+  const Eigen::Vector3d v1 = eigen.eigenvectors().col(2).normalized();
+  const Eigen::Vector3d u1 = (h * v1).normalized();
+  if (!(sigma2 > 1e-6 * sigma1)) {
     // Collinear: only the line's direction is known; turn it the shortest way.
-    const Vec3 a(u(0, 0), u(1, 0), u(2, 0)), b(v(0, 0), v(1, 0), v(2, 0));
-    return rotation_about(rotation_between(glm::normalize(a), glm::normalize(b)), rest_centre, posed_centre);
+    return rotation_about(rotation_between(Vec3(u1.x(), u1.y(), u1.z()), Vec3(v1.x(), v1.y(), v1.z())),
+                          rest_centre, posed_centre);
   }
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (v * u.transpose()).determinant() < 0.0 ? -1.0 : 1.0;  // no reflection
-  const Eigen::Matrix3d r = v * d * u.transpose();
+  const Eigen::Vector3d v2 = (eigen.eigenvectors().col(1) - eigen.eigenvectors().col(1).dot(v1) * v1).normalized();
+  const Eigen::Vector3d hv2 = h * v2;
+  const Eigen::Vector3d u2 = (hv2 - hv2.dot(u1) * u1).normalized();
+  Eigen::Matrix3d u, v;
+  u << u1, u2, u1.cross(u2);
+  v << v1, v2, v1.cross(v2);
+  Eigen::Matrix3d r = v * u.transpose();
+  if (!((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9) || !r.allFinite()) {
+    // Not expected; the iterative SVD as a safety net, with the determinant correction.
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+    r = svd.matrixV() * d * svd.matrixU().transpose();
+  }
   glm::dmat3 rotation;
   for (int c = 0; c < 3; ++c)
     for (int row = 0; row < 3; ++row) rotation[c][row] = r(row, c);

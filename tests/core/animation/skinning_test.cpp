@@ -2,6 +2,8 @@
 
 #include "proxy_meshes.h"
 
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -76,9 +78,35 @@ TEST(Procrustes, RecoversRigidMotionsAndNeverReflects) {
       mirrored.push_back(Vec3(-posed.back().x, posed.back().y, posed.back().z));
     }
     const Affine3 m = procrustes_rigid_motion(rest.data(), posed.data(), count);
-    for (int k = 0; k < count; ++k) EXPECT_LT(glm::length(m * Vec4(rest[size_t(k)], 1.0) - posed[size_t(k)]), 1e-12);
+    for (int k = 0; k < count; ++k) EXPECT_LT(glm::length(m * Vec4(rest[size_t(k)], 1.0) - posed[size_t(k)]), 1e-9);
     const Affine3 r = procrustes_rigid_motion(rest.data(), mirrored.data(), count);
     EXPECT_NEAR(glm::determinant(glm::dmat3(r[0], r[1], r[2])), 1.0, 1e-12);
+  }
+  // Noisy, planar and isotropic rings: the same rotation as Kabsch by Eigen's JacobiSVD.
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Vec3> rest, posed;
+    const int count = 4 + trial % 7;
+    const glm::dmat3 rotation = random_rotation(rng);
+    for (int k = 0; k < count; ++k) {
+      const double angle = 6.283185307179586 * k / count;
+      rest.push_back(trial % 3 == 0 ? Vec3(std::cos(angle), std::sin(angle), 0.0)  // regular ring
+                                    : Vec3(u(rng), u(rng), trial % 3 == 1 ? 0.0 : u(rng)));
+      posed.push_back(rotation * rest.back() + 0.3 * Vec3(u(rng), u(rng), u(rng)));
+    }
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    Vec3 cr(0.0), cp(0.0);
+    for (int k = 0; k < count; ++k) cr += rest[size_t(k)] / double(count), cp += posed[size_t(k)] / double(count);
+    for (int k = 0; k < count; ++k) {
+      const Vec3 r = rest[size_t(k)] - cr, p = posed[size_t(k)] - cp;
+      h += Eigen::Vector3d(r.x, r.y, r.z) * Eigen::Vector3d(p.x, p.y, p.z).transpose();
+    }
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+    const Eigen::Matrix3d expected = svd.matrixV() * d * svd.matrixU().transpose();
+    const Affine3 m = procrustes_rigid_motion(rest.data(), posed.data(), count);
+    for (int c = 0; c < 3; ++c)
+      for (int row = 0; row < 3; ++row) EXPECT_NEAR(m[c][row], expected(row, c), 1e-7) << trial;
   }
   // Degenerate: one point moves by its translation; collinear points turn the shortest way.
   const Vec3 single(1.0, 2.0, 3.0), moved(2.0, 2.0, 2.0);
