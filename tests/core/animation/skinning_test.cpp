@@ -82,7 +82,8 @@ TEST(Procrustes, RecoversRigidMotionsAndNeverReflects) {
     const Affine3 r = procrustes_rigid_motion(rest.data(), mirrored.data(), count);
     EXPECT_NEAR(glm::determinant(glm::dmat3(r[0], r[1], r[2])), 1.0, 1e-12);
   }
-  // Noisy, planar and isotropic rings: the same rotation as Kabsch by Eigen's JacobiSVD.
+  // Noisy, planar, isotropic and mirrored rings: the same rotation as Kabsch by Eigen's
+  // JacobiSVD with the determinant correction.
   for (int trial = 0; trial < 200; ++trial) {
     std::vector<Vec3> rest, posed;
     const int count = 4 + trial % 7;
@@ -92,6 +93,7 @@ TEST(Procrustes, RecoversRigidMotionsAndNeverReflects) {
       rest.push_back(trial % 3 == 0 ? Vec3(std::cos(angle), std::sin(angle), 0.0)  // regular ring
                                     : Vec3(u(rng), u(rng), trial % 3 == 1 ? 0.0 : u(rng)));
       posed.push_back(rotation * rest.back() + 0.3 * Vec3(u(rng), u(rng), u(rng)));
+      if (trial % 4 == 3) posed.back().x = -posed.back().x;  // mirrored: det H < 0
     }
     Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
     Vec3 cr(0.0), cp(0.0);
