@@ -22,6 +22,12 @@ add_library(impasto_core
   embedding/embedding_initialization.cpp
   embedding/stroke_refinement.cpp
   embedding/embedding_tools.cpp
+  animation/configuration_interpolation.cpp
+  animation/temporal_keys.cpp
+  animation/closest_triangle.cpp
+  animation/skinning.cpp
+  animation/keyed_points.cpp
+  animation/shaping_tools.cpp
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc

@@ -8,6 +8,7 @@ void bind_base(py::module_& m);
 void bind_stroke(py::module_& m);
 void bind_render(py::module_& m);
 void bind_embedding(py::module_& m);  // also binds CanvasField (bind_canvas_field)
+void bind_animation(py::module_& m);
 }  // namespace impasto::bindings
 
 PYBIND11_MODULE(_impasto, m) {
@@ -17,4 +18,5 @@ PYBIND11_MODULE(_impasto, m) {
   impasto::bindings::bind_stroke(m);
   impasto::bindings::bind_render(m);
   impasto::bindings::bind_embedding(m);
+  impasto::bindings::bind_animation(m);
 }

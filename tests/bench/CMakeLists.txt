@@ -7,3 +7,5 @@ add_executable(impasto_bench_compositing compositing_bench.cpp synthetic_paintin
 target_link_libraries(impasto_bench_compositing PRIVATE impasto_core)
 add_executable(impasto_bench_embedding_tools embedding_tools_bench.cpp)
 target_link_libraries(impasto_bench_embedding_tools PRIVATE impasto_core)
+add_executable(impasto_bench_animation animation_bench.cpp)
+target_link_libraries(impasto_bench_animation PRIVATE impasto_core)
