@@ -2,8 +2,8 @@
 rendered by the IMPASTO engine and drawn in the 3D viewport.
 
 The add-on is split by role (as BlendLuxCore is): ``properties`` (data stored in the .blend),
-``operators``, ``engine`` (the render engine), ``ui`` (panels), ``draw`` (viewport drawing)
-register Blender classes; ``export`` turns depsgraph data into arrays for the core module;
+``operators``, ``engine`` (the render engine), ``ui`` (panels), ``draw`` (viewport drawing),
+``paint`` (the painting tools) register Blender classes; ``export`` turns depsgraph data into arrays for the core module;
 ``api`` is the Python API that samples and tools use; ``layer_mesh`` stores strokes in mesh
 attributes.
 """
@@ -18,10 +18,10 @@ bl_info = {
     "category": "Render",
 }
 
-from . import core_module, properties, operators, engine, ui, draw  # noqa: E402
+from . import core_module, properties, operators, engine, ui, draw, paint  # noqa: E402
 
 # Registered in this order, unregistered in reverse.
-_packages = (properties, operators, engine, ui, draw)
+_packages = (properties, operators, engine, ui, draw, paint)
 
 
 def register():
