@@ -199,11 +199,6 @@ struct QueryHint {
   uint32_t record = 0;
 };
 thread_local QueryHint t_hint;
-#ifdef IMPASTO_CANVAS_STATS
-}  // namespace
-uint64_t g_stats[4];
-namespace {
-#endif
 std::atomic<uint64_t> g_next_owner{1};
 
 float round_down(double v) {
@@ -568,9 +563,6 @@ uint32_t ProxySignedDistance::Impl::closest_record(const Vec3& x, double& best2)
   while (top > 0) {
     --top;
     if (stack_d2[top] >= limit) continue;
-#ifdef IMPASTO_CANVAS_STATS
-    ++g_stats[(stack_code[top] & kLeafBit) ? 1 : 0];
-#endif
     const uint32_t code = stack_code[top];
     if (code & kLeafBit) {
       const uint32_t first = (code & ~kLeafBit) >> 3;
@@ -587,9 +579,6 @@ uint32_t ProxySignedDistance::Impl::closest_record(const Vec3& x, double& best2)
       while (mask) {
         const uint32_t i = first + uint32_t(__builtin_ctz(unsigned(mask)));
         mask &= mask - 1;
-#ifdef IMPASTO_CANVAS_STATS
-        ++g_stats[2];
-#endif
         const double d2 = triangle_distance2(records[i], x);
         if (d2 < best2) {
           best2 = d2, best = i, limit = prune_limit(d2);
