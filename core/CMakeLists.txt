@@ -28,6 +28,9 @@ add_library(impasto_core
   animation/skinning.cpp
   animation/keyed_points.cpp
   animation/shaping_tools.cpp
+  canvas/proxy_mesh.cpp
+  canvas/proxy_distance.cpp
+  canvas/sculpted_canvas.cpp
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc

@@ -1,13 +1,6 @@
-// Bindings of core/embedding: the canvas field interface, analytic fields, and the level set,
-// hair and feather tools.
-//
-// CanvasField is bound here, under the Python name "CanvasField", by bind_canvas_field, which
-// registers it once however often it is called. Canvas fields implemented elsewhere (the
-// proxy's signed distance, the sculpted canvas of core/canvas/) must be bound as subclasses
-// with the default holder, after calling bind_canvas_field(m) (or after bind_embedding):
-//     bind_canvas_field(m);
-//     py::class_<SignedDistance, CanvasField>(m, "SignedDistance") ...
-// so that every embed_* function accepts them.
+// Bindings of core/embedding: analytic fields and the level set, hair and feather tools.
+// CanvasField itself is bound by canvas_bindings.cpp (with std::shared_ptr holders, as every
+// field subclass here), which therefore runs first.
 #include "arrays.h"
 #include "base/camera.h"
 #include "embedding/analytic_fields.h"
@@ -77,39 +70,17 @@ constexpr const char* kResultDoc =
 
 }  // namespace
 
-void bind_canvas_field(py::module_& m) {
-  if (py::detail::get_type_info(typeid(CanvasField))) return;
-  py::class_<CanvasField>(m, "CanvasField",
-                          "The implicit canvas f (thesis §3.2.1): scalar field, gradient, Lipschitz bound.")
-      .def(
-          "sample",
-          [](const CanvasField& field, const Array<double>& points) {
-            const size_t n = rows_of(points, 3, "points");
-            Array<double> value(n), gradient({n, size_t(3)});
-            {
-              py::gil_scoped_release release;
-              for (size_t i = 0; i < n; ++i) {
-                const FieldSample s = field.sample(Vec3(points.at(i, 0), points.at(i, 1), points.at(i, 2)));
-                value.mutable_at(i) = s.value;
-                for (int c = 0; c < 3; ++c) gradient.mutable_at(i, c) = s.gradient[c];
-              }
-            }
-            return py::make_tuple(value, gradient);
-          },
-          py::arg("points"), "(N,3) world points -> (f (N,), grad f (N,3)).")
-      .def_property_readonly("lipschitz_bound", &CanvasField::lipschitz_bound);
-}
-
 void bind_embedding(py::module_& m) {
-  bind_canvas_field(m);
-  py::class_<SphereField, CanvasField>(m, "SphereField", "f(x) = |x - center| - radius.")
+  py::class_<SphereField, CanvasField, std::shared_ptr<SphereField>>(
+      m, "SphereField", "f(x) = |x - center| - radius.")
       .def(py::init([](const std::array<double, 3>& center, double radius) {
-             return SphereField(vec3(center), radius);
+             return std::make_shared<SphereField>(vec3(center), radius);
            }),
            py::arg("center"), py::arg("radius"));
-  py::class_<TorusField, CanvasField>(m, "TorusField", "A torus around the z axis through center.")
+  py::class_<TorusField, CanvasField, std::shared_ptr<TorusField>>(
+      m, "TorusField", "A torus around the z axis through center.")
       .def(py::init([](const std::array<double, 3>& center, double major_radius, double minor_radius) {
-             return TorusField(vec3(center), major_radius, minor_radius);
+             return std::make_shared<TorusField>(vec3(center), major_radius, minor_radius);
            }),
            py::arg("center"), py::arg("major_radius"), py::arg("minor_radius"));
 

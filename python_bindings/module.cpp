@@ -7,7 +7,8 @@ namespace impasto::bindings {
 void bind_base(py::module_& m);
 void bind_stroke(py::module_& m);
 void bind_render(py::module_& m);
-void bind_embedding(py::module_& m);  // also binds CanvasField (bind_canvas_field)
+void bind_canvas(py::module_& m);     // binds CanvasField, so before bind_embedding
+void bind_embedding(py::module_& m);
 void bind_animation(py::module_& m);
 }  // namespace impasto::bindings
 
@@ -17,6 +18,7 @@ PYBIND11_MODULE(_impasto, m) {
   impasto::bindings::bind_base(m);
   impasto::bindings::bind_stroke(m);
   impasto::bindings::bind_render(m);
+  impasto::bindings::bind_canvas(m);
   impasto::bindings::bind_embedding(m);
   impasto::bindings::bind_animation(m);
 }
