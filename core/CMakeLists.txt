@@ -14,6 +14,15 @@ add_library(impasto_core
   composite/a_buffer.cpp
   canvas/canvas_field.cpp
   render/frame_renderer.cpp
+  motion/time_aggregate_object.cpp
+  motion/adaptive_sampling.cpp
+  motion/bilinear_patch.cpp
+  motion/tao_intersector.cpp
+  motion/traces.cpp
+  motion/motion_shading.cpp
+  motion/motion_effects.cpp
+  motion/coverage_composite.cpp
+  motion/motion_renderer.cpp
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc

@@ -1,0 +1,31 @@
+#pragma once
+// Ray / bilinear patch intersection (Ramsey, Potter and Hansen 2004), for the swept edges of a
+// time aggregate object (thesis Eq. 5.2).
+#include "base/vec.h"
+
+namespace impasto {
+
+// P(r, s) = (1-r)(1-s) p00 + (1-r) s p01 + r (1-s) p10 + r s p11, (r, s) in [0, 1]^2. In a TAO
+// p00, p01 are an edge's end points at sample i and p10, p11 the same at sample i + 1, so r is
+// the fraction of the time step (Eq. 5.3) and s the position along the edge.
+struct BilinearPatch {
+  Vec3 p00, p01, p10, p11;
+  Vec3 at(double r, double s) const {
+    return (1 - r) * (1 - s) * p00 + (1 - r) * s * p01 + r * (1 - s) * p10 + r * s * p11;
+  }
+};
+
+struct PatchHit {
+  double distance;  // ray parameter: the point is origin + distance * direction
+  double r, s;      // patch parameters in [0, 1]
+};
+
+// Every intersection of the ray origin + distance * direction, distance in (t_min, t_max),
+// with the patch: up to two (the roots of the quadratic in s). Writes them to hits in order of
+// distance and returns their count. `direction` need not have unit length. A degenerate patch
+// (an edge that does not move, or whose end points coincide) has no area and no hits.
+int intersect_bilinear_patch(const BilinearPatch& patch, const Vec3& origin,
+                             const Vec3& direction, double t_min, double t_max,
+                             PatchHit hits[2]);
+
+}  // namespace impasto

@@ -1,0 +1,173 @@
+#include "motion/motion_effects.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace impasto {
+
+MotionEffectKind parse_motion_effect_kind(const std::string& name) {
+  if (name == "INSTANT_RENDER") return MotionEffectKind::InstantRender;
+  if (name == "MOTION_BLUR") return MotionEffectKind::MotionBlur;
+  if (name == "SPEED_LINES") return MotionEffectKind::SpeedLines;
+  if (name == "STROBOSCOPIC") return MotionEffectKind::Stroboscopic;
+  throw std::invalid_argument("unknown motion effect '" + name +
+                              "' (expected INSTANT_RENDER, MOTION_BLUR, SPEED_LINES or "
+                              "STROBOSCOPIC)");
+}
+
+void validate_motion_effect(const MotionEffect& e, const TimeAggregateObject& tao) {
+  if (std::isnan(e.time_begin) || std::isnan(e.time_end) || !(e.time_end > e.time_begin))
+    throw std::invalid_argument("motion effect time range must have positive length");
+  if (!std::isfinite(e.time) || !std::isfinite(e.time_shift))
+    throw std::invalid_argument("motion effect time and time shift must be finite");
+  if (!(e.opacity >= 0.0f && e.opacity <= 1.0f))
+    throw std::invalid_argument("motion effect opacity must lie in [0, 1]");
+  switch (e.kind) {
+    case MotionEffectKind::InstantRender:
+      break;
+    case MotionEffectKind::MotionBlur:
+      if (!std::isfinite(e.time_begin) || !std::isfinite(e.time_end))
+        throw std::invalid_argument("motion blur needs a finite time range for its weights");
+      if (e.weights.size() < 2)
+        throw std::invalid_argument("motion blur needs at least 2 weight samples");
+      for (double w : e.weights)
+        if (!std::isfinite(w) || w < 0.0)
+          throw std::invalid_argument("motion blur weights must be finite and non-negative");
+      break;
+    case MotionEffectKind::SpeedLines:
+      if (e.seed_vertices.empty()) throw std::invalid_argument("speed lines need seed vertices");
+      for (int v : e.seed_vertices)
+        if (v < 0 || v >= tao.vertex_count())
+          throw std::invalid_argument("speed line seed vertex " + std::to_string(v) +
+                                      " is out of range");
+      if (!(e.line_width > 0.0) || !(e.line_length > 0.0) || !std::isfinite(e.line_width) ||
+          !std::isfinite(e.line_length))
+        throw std::invalid_argument("speed line width and length must be positive");
+      break;
+    case MotionEffectKind::Stroboscopic:
+      if (!(e.strobe_spacing > 0.0) || !std::isfinite(e.strobe_spacing))
+        throw std::invalid_argument("stroboscopic spacing must be positive");
+      if (!std::isfinite(e.strobe_length) || !std::isfinite(e.strobe_fade_time))
+        throw std::invalid_argument("stroboscopic length and fade time must be finite");
+      if (!(e.angle_falloff >= 0.0 && e.angle_falloff <= 1.0))
+        throw std::invalid_argument("stroboscopic angle falloff must lie in [0, 1]");
+      break;
+  }
+}
+
+double blur_weight(const MotionEffect& e, double time) {
+  if (!(time >= e.time_begin && time <= e.time_end) || e.weights.size() < 2) return 0.0;
+  const double x = (time - e.time_begin) / (e.time_end - e.time_begin) * double(e.weights.size() - 1);
+  const size_t i = std::min(size_t(x), e.weights.size() - 2);
+  const double f = x - double(i);
+  return (1 - f) * e.weights[i] + f * e.weights[i + 1];
+}
+
+double blur_weight_integral(const MotionEffect& e, double a, double b) {
+  a = std::max(a, e.time_begin), b = std::min(b, e.time_end);
+  if (!(b > a) || e.weights.size() < 2) return 0.0;
+  // Trapezoids between the curve's knots, which are the only places its slope changes.
+  const double knot_step = (e.time_end - e.time_begin) / double(e.weights.size() - 1);
+  double sum = 0.0, t = a;
+  while (t < b) {
+    const double next_knot = e.time_begin + (std::floor((t - e.time_begin) / knot_step) + 1.0) * knot_step;
+    const double u = std::min(b, next_knot > t ? next_knot : t + knot_step);
+    sum += 0.5 * (blur_weight(e, t) + blur_weight(e, u)) * (u - t);
+    t = u;
+  }
+  return sum;
+}
+
+namespace {
+
+double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double length2 = glm::dot(d, d);
+  const double x = length2 > 0.0 ? std::clamp(glm::dot(p - a, d) / length2, 0.0, 1.0) : 0.0;
+  return glm::length(a + x * d - p);
+}
+
+void emit(std::vector<CoverageFragment>& out, const Vec3& color, double coverage, double depth) {
+  if (!(coverage > 0.0)) return;
+  out.push_back({Vec3f(color), float(std::min(coverage, 1.0)), depth});
+}
+
+// Algorithm 6: every time of the fragment moves by -|v_motion(center)| * magnitude.
+TraceFragment time_shifted(TraceFragment f, double magnitude) {
+  const double shift = -glm::length(f.center.motion) * magnitude;
+  f.left.time += shift;
+  f.right.time += shift;
+  f.center.time += shift;
+  return f;
+}
+
+}  // namespace
+
+void run_motion_effect(const MotionEffect& e, const TimeAggregateObject& tao,
+                       const SurfaceShader& shader, const std::vector<TraceFragment>& fragments,
+                       const Vec3& view_direction, std::vector<CoverageFragment>& out) {
+  for (const TraceFragment& original : fragments) {
+    if (!original.visible && !e.include_occluded) continue;
+    const TraceFragment f = e.time_shift != 0.0 ? time_shifted(original, e.time_shift) : original;
+    switch (e.kind) {
+      case MotionEffectKind::InstantRender: {
+        // Algorithm 3; the TAO's last instant belongs to the fragment that ends there.
+        const bool inside = (f.left.time <= e.time && e.time < f.right.time) ||
+                            (e.time == f.right.time && e.time >= tao.time_end());
+        if (!inside) break;
+        const TracePoint p = interpolate(f, e.time);
+        emit(out, shade(shader, p, view_direction), e.opacity, p.depth);
+        break;
+      }
+      case MotionEffectKind::MotionBlur: {
+        // Algorithm 4, with coverage = the integral of w over the clipped fragment (equal to
+        // dt * w(center) for a flat curve, and exact for any piecewise-linear one).
+        const double a = std::max(f.left.time, e.time_begin), b = std::min(f.right.time, e.time_end);
+        if (!(b > a)) break;
+        const double coverage = blur_weight_integral(e, a, b);
+        if (!(coverage > 0.0)) break;
+        const TracePoint p = interpolate(f, 0.5 * (a + b));
+        emit(out, shade(shader, p, view_direction), e.opacity * coverage, p.depth);
+        break;
+      }
+      case MotionEffectKind::SpeedLines: {
+        // Algorithm 5: a seed vertex whose reference position lies within line_width of the
+        // fragment's path over the reference surface has passed under this pixel.
+        if (!(f.center.time >= e.time_begin && f.center.time <= e.time_end)) break;
+        const double age = e.time - f.center.time;
+        if (!(age < e.line_length)) break;
+        const double age_falloff = std::clamp(1.0 - age / e.line_length, 0.0, 1.0);
+        for (int v : e.seed_vertices) {
+          const double d = distance_to_segment(tao.reference_position(v), f.left.reference,
+                                               f.right.reference);
+          if (!(d < e.line_width)) continue;
+          const double x = d / e.line_width;
+          emit(out, shade(shader, f.center, view_direction),
+               e.opacity * (1.0 - x * x) * age_falloff, f.center.depth);
+        }
+        break;
+      }
+      case MotionEffectKind::Stroboscopic: {
+        // Algorithm 7: images at the multiples of the spacing inside [left, right).
+        if (!(f.left.time < e.time - e.strobe_length)) break;
+        for (double k = std::floor(f.left.time / e.strobe_spacing);; k += 1.0) {
+          const double instant = k * e.strobe_spacing;
+          if (!(instant < f.right.time)) break;
+          if (instant < f.left.time || instant < e.time_begin || instant > e.time_end) continue;
+          const TracePoint p = interpolate(f, instant);
+          const double age = e.time - instant;
+          const double fade =
+              e.strobe_fade_time > 0.0 ? std::clamp(1.0 - age / e.strobe_fade_time, 0.0, 1.0) : 1.0;
+          const double speed = glm::length(p.motion);
+          const double cosine = speed > 0.0 ? glm::dot(p.motion / speed, p.normal) : 1.0;
+          const double angle = 1.0 - e.angle_falloff * 0.5 * (1.0 - cosine);
+          emit(out, shade(shader, p, view_direction), e.opacity * fade * angle, p.depth);
+        }
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace impasto

@@ -1,0 +1,200 @@
+#include "motion/motion_renderer.h"
+
+#include "composite/splat_rasterizer.h"  // kEmptyDepth
+#include "motion/traces.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <future>
+#include <stdexcept>
+
+namespace impasto {
+
+namespace {
+PixelRect checked_window(const Camera& camera, PixelRect window) {
+  if (window.empty()) return {0, 0, camera.width(), camera.height()};
+  if (window.x0 < 0 || window.y0 < 0 || window.x1() > camera.width() ||
+      window.y1() > camera.height())
+    throw std::invalid_argument("render window lies outside the camera frame");
+  return window;
+}
+
+// The per-thread buffers of one ray.
+struct RayWorkspace {
+  std::vector<TaoHit> hits;
+  std::vector<TraceFragment> fragments;
+  std::vector<TraceFragment> object_fragments;
+  std::vector<CoverageFragment> emitted;
+};
+}  // namespace
+
+MotionRenderer::MotionRenderer(const Camera& camera, std::vector<MotionObject> objects,
+                               const MotionRenderSettings& settings, PixelRect window)
+    : camera_(camera),
+      objects_(std::move(objects)),
+      settings_(settings),
+      grid_(checked_window(camera, window), settings.tile_size) {
+  rays_per_side_ = int(std::lround(std::sqrt(double(std::max(settings.rays_per_pixel, 0)))));
+  if (settings.rays_per_pixel < 1 || rays_per_side_ * rays_per_side_ != settings.rays_per_pixel)
+    throw std::invalid_argument("rays per pixel must be a positive square (1, 4, 9, ...)");
+  if (!(settings.trace_time_step >= 0.0) || !std::isfinite(settings.trace_time_step))
+    throw std::invalid_argument("trace time step must be a finite non-negative number");
+  double smallest_spacing = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < objects_.size(); ++k) {
+    if (!objects_[k].tao)
+      throw std::invalid_argument("motion object " + std::to_string(k) + " has no TAO");
+    for (const MotionEffect& e : objects_[k].effects) validate_motion_effect(e, *objects_[k].tao);
+    const auto& t = objects_[k].tao->times();
+    for (size_t i = 0; i + 1 < t.size(); ++i) smallest_spacing = std::min(smallest_spacing, t[i + 1] - t[i]);
+  }
+  time_step_ = settings.trace_time_step > 0.0 ? settings.trace_time_step
+               : std::isfinite(smallest_spacing) ? smallest_spacing
+                                                 : 1.0;
+  const PixelRect& w = grid_.window();
+  color_ = ImageRGBA(w.width, w.height, settings.background);
+  depth_ = ImageFloat(w.width, w.height, kEmptyDepth);
+}
+
+MotionRenderer::~MotionRenderer() = default;
+
+void MotionRenderer::prepare() {
+  if (intersectors_.size() == objects_.size()) return;
+  intersectors_.clear();
+  for (const MotionObject& o : objects_) intersectors_.push_back(std::make_unique<TaoIntersector>(*o.tao));
+}
+
+size_t MotionRenderer::memory_bytes() const {
+  size_t bytes = 0;
+  for (const MotionObject& o : objects_) bytes += o.tao->memory_bytes();
+  for (const auto& i : intersectors_) bytes += i->embree_bytes();
+  return bytes;
+}
+
+namespace {
+// The view ray through a full-frame pixel coordinate: its parameter is the view depth.
+void camera_ray(const Camera& camera, const Vec2& pixel, Vec3& origin, Vec3& direction) {
+  origin = camera.unproject(pixel, 0.0);
+  direction = camera.unproject(pixel, 1.0) - origin;
+}
+
+void collect_fragments(const Camera& camera, const std::vector<MotionObject>& objects,
+                       const std::vector<std::unique_ptr<TaoIntersector>>& intersectors,
+                       double time_step, const Vec2& pixel, RayWorkspace& w, Vec3& direction) {
+  Vec3 origin;
+  camera_ray(camera, pixel, origin, direction);
+  w.fragments.clear();
+  for (size_t k = 0; k < objects.size(); ++k) {
+    w.hits.clear();
+    intersectors[k]->intersect_all(origin, direction, camera.clip_start(), camera.clip_end(), w.hits);
+    if (w.hits.empty()) continue;
+    const std::vector<TraceSegment> segments = build_trace_segments(*objects[k].tao, w.hits);
+    resample_trace_segments(*objects[k].tao, segments, origin, direction, time_step, int(k),
+                            w.fragments);
+  }
+  mark_visible_fragments(w.fragments, time_step);
+}
+}  // namespace
+
+std::vector<TraceFragment> MotionRenderer::trace_fragments(const Vec2& pixel) const {
+  if (intersectors_.size() != objects_.size())
+    throw std::logic_error("MotionRenderer::prepare() must run first");
+  RayWorkspace w;
+  Vec3 direction;
+  collect_fragments(camera_, objects_, intersectors_, time_step_, pixel, w, direction);
+  return w.fragments;
+}
+
+CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
+  if (intersectors_.size() != objects_.size())
+    throw std::logic_error("MotionRenderer::prepare() must run first");
+  thread_local RayWorkspace w;
+  const int n = rays_per_side_;
+  Vec4 sum(0.0);
+  double depth = kEmptyDepth;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Vec2 pixel(x + (i + 0.5) / n, y + (j + 0.5) / n);
+      Vec3 direction;
+      collect_fragments(camera_, objects_, intersectors_, time_step_, pixel, w, direction);
+      w.emitted.clear();
+      if (!w.fragments.empty()) {
+        for (size_t k = 0; k < objects_.size(); ++k) {
+          w.object_fragments.clear();
+          for (const TraceFragment& f : w.fragments)
+            if (f.object == int(k)) w.object_fragments.push_back(f);
+          if (w.object_fragments.empty()) continue;
+          for (const MotionEffect& e : objects_[k].effects)
+            run_motion_effect(e, *objects_[k].tao, objects_[k].shader, w.object_fragments,
+                              direction, w.emitted);
+        }
+      }
+      const CoveragePixel p = composite_coverage(w.emitted, kEmptyDepth);
+      sum += Vec4(p.rgba);
+      depth = std::min(depth, p.depth);
+    }
+  const Vec4f rgba(sum / double(n * n));
+  // The background shows through what the effects leave uncovered.
+  return {rgba + (1.0f - rgba.a) * settings_.background, depth};
+}
+
+void MotionRenderer::render_tile(int index) {
+  const PixelRect tile = grid_.tile(index);
+  const PixelRect& w = grid_.window();
+  for (int y = tile.y0; y < tile.y1(); ++y)
+    for (int x = tile.x0; x < tile.x1(); ++x) {
+      const CoveragePixel p = render_pixel(x, y);
+      color_.at(x - w.x0, y - w.y0) = p.rgba;
+      depth_.at(x - w.x0, y - w.y0) = float(p.depth);
+    }
+}
+
+bool MotionRenderer::render(const std::function<bool(int, int)>& progress,
+                            double progress_interval_s) {
+  prepare();
+  const int total = tile_count();
+  if (!progress) {
+    parallel_for_tiles(0, total, [&](int index) { render_tile(index); });
+    return true;
+  }
+  if (!progress(0, total)) return false;
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false};
+  std::exception_ptr tile_error;
+  // TBB renders the tiles from a helper thread; this thread reports progress and cancels.
+  std::future<void> tiles = std::async(std::launch::async, [&] {
+    try {
+      parallel_for_tiles(0, total, [&](int index) {
+        if (cancelled.load(std::memory_order_relaxed)) return;
+        render_tile(index);
+        done.fetch_add(1, std::memory_order_relaxed);
+      });
+    } catch (...) {
+      tile_error = std::current_exception();
+    }
+  });
+  const auto interval = std::chrono::duration<double>(std::max(progress_interval_s, 1e-3));
+  std::exception_ptr progress_error;
+  int reported = 0;
+  const auto report = [&] {
+    const int now = done.load();
+    if (now == reported || cancelled) return;
+    reported = now;
+    try {
+      if (!progress(now, total)) cancelled = true;
+    } catch (...) {
+      progress_error = std::current_exception();
+      cancelled = true;
+    }
+  };
+  while (tiles.wait_for(interval) != std::future_status::ready) report();
+  tiles.get();
+  if (tile_error) std::rethrow_exception(tile_error);
+  if (progress_error) std::rethrow_exception(progress_error);
+  report();
+  return !cancelled;
+}
+
+}  // namespace impasto

@@ -1,0 +1,86 @@
+#pragma once
+// A frame of stylized motion (thesis §5.3): one view ray per pixel (or a stratified n x n set
+// of sub-pixel rays), every TAO hit along it, traces, fragments, each object's effect stack,
+// coverage compositing. Tiles render in parallel on TBB; render() reports progress and honours
+// cancellation on the calling thread, like FrameRenderer.
+#include "base/camera.h"
+#include "base/image.h"
+#include "base/tiles.h"
+#include "motion/coverage_composite.h"
+#include "motion/motion_effects.h"
+#include "motion/motion_shading.h"
+#include "motion/tao_intersector.h"
+#include "motion/time_aggregate_object.h"
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace impasto {
+
+// An animated mesh and how it is drawn: its TAO, its surface shader and its effect stack
+// (every effect contributes; an empty stack draws nothing).
+struct MotionObject {
+  std::shared_ptr<const TimeAggregateObject> tao;
+  SurfaceShader shader;
+  std::vector<MotionEffect> effects;
+};
+
+struct MotionRenderSettings {
+  // Scene-wide trace resampling step dt (§5.3.4), time units; 0 = the smallest sample
+  // spacing of all TAOs.
+  double trace_time_step = 0.0;
+  int rays_per_pixel = 1;  // a square (1, 4, 9, ...): stratified sub-pixel rays, box filter
+  int tile_size = 32;      // pixels
+  Vec4f background{0.0f};  // premultiplied RGBA under the effects
+};
+
+class MotionRenderer {
+ public:
+  // `window` is the part of the full frame to render; empty = the whole frame. Throws
+  // std::invalid_argument on a missing TAO, an invalid effect (validate_motion_effect), a
+  // non-square or non-positive ray count, a negative time step or a window outside the frame.
+  MotionRenderer(const Camera& camera, std::vector<MotionObject> objects,
+                 const MotionRenderSettings& settings, PixelRect window = {});
+  ~MotionRenderer();
+
+  // Builds the Embree scenes of the TAOs (done by render() when needed).
+  void prepare();
+  // Renders every tile on TBB's threads. progress(tiles_done, tile_count) is called on this
+  // thread before any tile, every progress_interval_s seconds while tiles finish, and at the
+  // end; returning false cancels (tiles not yet started are skipped). Returns false if
+  // cancelled; an exception from `progress` is rethrown after the started tiles are done.
+  bool render(const std::function<bool(int, int)>& progress = {},
+              double progress_interval_s = 0.1);
+
+  // The colour and depth of one pixel of the full frame (prepare() must have run): what
+  // render() writes there. Thread-safe.
+  CoveragePixel render_pixel(int x, int y) const;
+
+  const ImageRGBA& combined() const { return color_; }  // window-sized, premultiplied
+  const ImageFloat& depth() const { return depth_; }    // window-sized, 1e10 where empty
+  const PixelRect& window() const { return grid_.window(); }
+  int tile_count() const { return grid_.tile_count(); }
+  double trace_time_step() const { return time_step_; }
+  // Bytes of the TAOs' arrays plus their Embree scenes (after prepare()).
+  size_t memory_bytes() const;
+
+  // Trace fragments (all objects, visibility marked) along the ray through the full-frame
+  // pixel coordinate `pixel` (prepare() must have run). For tests and tools.
+  std::vector<TraceFragment> trace_fragments(const Vec2& pixel) const;
+
+ private:
+  void render_tile(int index);
+
+  Camera camera_;
+  std::vector<MotionObject> objects_;
+  MotionRenderSettings settings_;
+  TileGrid grid_;
+  double time_step_ = 0.0;
+  int rays_per_side_ = 1;
+  std::vector<std::unique_ptr<TaoIntersector>> intersectors_;
+  ImageRGBA color_;
+  ImageFloat depth_;
+};
+
+}  // namespace impasto

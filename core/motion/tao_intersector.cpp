@@ -1,0 +1,218 @@
+#include "motion/tao_intersector.h"
+
+#include "motion/bilinear_patch.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace impasto {
+
+struct TaoIntersector::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  std::vector<float> vertices;  // N_t * N_V float3, plus padding Embree may read past the end
+  std::atomic<long long> embree_bytes{0};
+  unsigned patch_geometry = 0;
+};
+
+namespace {
+
+// The context of one intersect_all call: Embree's context first, so the callbacks can cast.
+struct CollectContext {
+  RTCIntersectContext context;
+  const TimeAggregateObject* tao;
+  Vec3 origin, direction;
+  double t_min, t_max;
+  std::vector<TaoHit>* hits;
+};
+
+bool count_embree_bytes(void* user, ssize_t bytes, bool /*post*/) {
+  static_cast<std::atomic<long long>*>(user)->fetch_add(bytes, std::memory_order_relaxed);
+  return true;
+}
+
+// Triangle hits reported by Embree (its float test is watertight) are recomputed in double
+// against the same triangle, recorded, and rejected so that traversal goes on.
+void triangle_filter(const RTCFilterFunctionNArguments* args) {
+  if (args->valid[0] == 0) return;
+  args->valid[0] = 0;  // never accept: every primitive along the ray must be visited
+  const auto* c = reinterpret_cast<const CollectContext*>(args->context);
+  const TimeAggregateObject& tao = *c->tao;
+  const int sample = int(RTCHitN_geomID(args->hit, args->N, 0));
+  const int triangle = int(RTCHitN_primID(args->hit, args->N, 0));
+  const auto& t = tao.triangles()[size_t(triangle)];
+  const Vec3& p0 = tao.position(sample, t[0]);
+  const Vec3 e1 = tao.position(sample, t[1]) - p0, e2 = tao.position(sample, t[2]) - p0;
+  // Möller–Trumbore in double precision.
+  const Vec3 pv = glm::cross(c->direction, e2);
+  const double det = glm::dot(e1, pv);
+  double u = RTCHitN_u(args->hit, args->N, 0), v = RTCHitN_v(args->hit, args->N, 0);
+  double distance = RTCRayN_tfar(args->ray, args->N, 0);
+  if (det != 0.0) {
+    const Vec3 tv = c->origin - p0;
+    const Vec3 qv = glm::cross(tv, e1);
+    u = glm::dot(tv, pv) / det;
+    v = glm::dot(c->direction, qv) / det;
+    distance = glm::dot(e2, qv) / det;
+    // Embree decided that the ray hits; near an edge, double precision may land a hair
+    // outside. Keep the point on the triangle.
+    u = std::clamp(u, 0.0, 1.0);
+    v = std::clamp(v, 0.0, 1.0);
+    if (u + v > 1.0) {
+      const double excess = 0.5 * (u + v - 1.0);
+      u -= excess;
+      v -= excess;
+    }
+  }
+  if (!(distance > c->t_min && distance < c->t_max)) return;
+  c->hits->push_back({distance, tao.times()[size_t(sample)], sample, triangle, false, u, v});
+}
+
+BilinearPatch edge_patch(const TimeAggregateObject& tao, int interval, int edge) {
+  const auto& e = tao.edges()[size_t(edge)];
+  return {tao.position(interval, e[0]), tao.position(interval, e[1]),
+          tao.position(interval + 1, e[0]), tao.position(interval + 1, e[1])};
+}
+
+void patch_bounds(const RTCBoundsFunctionArguments* args) {
+  const auto& tao = *static_cast<const TimeAggregateObject*>(args->geometryUserPtr);
+  const int edges = tao.edge_count();
+  const BilinearPatch p = edge_patch(tao, int(args->primID) / edges, int(args->primID) % edges);
+  Vec3 lo = glm::min(glm::min(p.p00, p.p01), glm::min(p.p10, p.p11));
+  Vec3 hi = glm::max(glm::max(p.p00, p.p01), glm::max(p.p10, p.p11));
+  // The patch is tested in double precision; pad the float box so that it stays conservative.
+  const Vec3 pad = 1e-6 * (Vec3(1.0) + glm::max(glm::abs(lo), glm::abs(hi)));
+  lo -= pad;
+  hi += pad;
+  *args->bounds_o = {float(lo.x), float(lo.y), float(lo.z), 0.0f,
+                     float(hi.x), float(hi.y), float(hi.z), 0.0f};
+}
+
+// Both roots of the ray / patch equation are recorded; the ray itself is left untouched so
+// that traversal goes on.
+void patch_intersect(const RTCIntersectFunctionNArguments* args) {
+  if (args->valid[0] == 0) return;
+  const auto* c = reinterpret_cast<const CollectContext*>(args->context);
+  const TimeAggregateObject& tao = *c->tao;
+  const int edges = tao.edge_count();
+  const int interval = int(args->primID) / edges, edge = int(args->primID) % edges;
+  PatchHit found[2];
+  const int n = intersect_bilinear_patch(edge_patch(tao, interval, edge), c->origin,
+                                         c->direction, c->t_min, c->t_max, found);
+  const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
+  for (int k = 0; k < n; ++k)
+    c->hits->push_back({found[k].distance, t0 + found[k].r * (t1 - t0),  // Eq. 5.3
+                        interval, edge, true, found[k].r, found[k].s});
+}
+
+void patch_occluded(const RTCOccludedFunctionNArguments*) {}
+
+}  // namespace
+
+TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
+    : tao_(tao), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.device = rtcNewDevice(nullptr);
+  if (!m.device) throw std::runtime_error("Embree device creation failed");
+  rtcSetDeviceMemoryMonitorFunction(m.device, count_embree_bytes, &m.embree_bytes);
+  m.scene = rtcNewScene(m.device);
+  rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_COMPACT | RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_MEDIUM);
+
+  const size_t n_v = size_t(tao.vertex_count());
+  m.vertices.resize(size_t(tao.sample_count()) * n_v * 3 + 4);
+  for (int i = 0; i < tao.sample_count(); ++i)
+    for (size_t j = 0; j < n_v; ++j) {
+      const Vec3& p = tao.position(i, int(j));
+      float* out = &m.vertices[(size_t(i) * n_v + j) * 3];
+      out[0] = float(p.x), out[1] = float(p.y), out[2] = float(p.z);
+    }
+  // One triangle geometry per sample: geometry ID = sample index.
+  for (int i = 0; i < tao.sample_count(); ++i) {
+    RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, m.vertices.data(),
+                               size_t(i) * n_v * 3 * sizeof(float), 3 * sizeof(float), n_v);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                               tao.triangles().data(), 0, 3 * sizeof(int),
+                               size_t(tao.triangle_count()));
+    rtcSetGeometryIntersectFilterFunction(g, triangle_filter);
+    rtcCommitGeometry(g);
+    const unsigned id = rtcAttachGeometry(m.scene, g);
+    rtcReleaseGeometry(g);
+    if (id != unsigned(i)) throw std::runtime_error("Embree geometry IDs are not sequential");
+  }
+  // The swept edges: primitive ID = interval * N_E + edge.
+  RTCGeometry patches = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryUserPrimitiveCount(patches,
+                                   unsigned(tao.sample_count() - 1) * unsigned(tao.edge_count()));
+  rtcSetGeometryUserData(patches, const_cast<TimeAggregateObject*>(&tao));
+  rtcSetGeometryBoundsFunction(patches, patch_bounds, const_cast<TimeAggregateObject*>(&tao));
+  rtcSetGeometryIntersectFunction(patches, patch_intersect);
+  rtcSetGeometryOccludedFunction(patches, patch_occluded);
+  rtcCommitGeometry(patches);
+  m.patch_geometry = rtcAttachGeometry(m.scene, patches);
+  rtcReleaseGeometry(patches);
+  rtcCommitScene(m.scene);
+  const RTCError error = rtcGetDeviceError(m.device);
+  if (error != RTC_ERROR_NONE)
+    throw std::runtime_error("Embree failed to build the TAO scene (error " +
+                             std::to_string(int(error)) + ")");
+}
+
+TaoIntersector::~TaoIntersector() {
+  if (impl_->scene) rtcReleaseScene(impl_->scene);
+  if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+size_t TaoIntersector::embree_bytes() const {
+  return size_t(std::max<long long>(0, impl_->embree_bytes.load())) +
+         impl_->vertices.capacity() * sizeof(float);
+}
+
+void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, double t_min,
+                                   double t_max, std::vector<TaoHit>& hits) const {
+  const size_t first = hits.size();
+  CollectContext c;
+  rtcInitIntersectContext(&c.context);
+  c.tao = &tao_;
+  c.origin = origin;
+  c.direction = direction;
+  c.t_min = t_min;
+  c.t_max = t_max;
+  c.hits = &hits;
+  RTCRayHit rayhit;
+  rayhit.ray.org_x = float(origin.x), rayhit.ray.org_y = float(origin.y),
+  rayhit.ray.org_z = float(origin.z);
+  rayhit.ray.dir_x = float(direction.x), rayhit.ray.dir_y = float(direction.y),
+  rayhit.ray.dir_z = float(direction.z);
+  // Float rounding of the ray: widen Embree's interval; the double tests apply the exact one.
+  rayhit.ray.tnear = float(std::max(0.0, t_min * (1.0 - 1e-5)));
+  rayhit.ray.tfar = t_max < 1e30 ? float(t_max * (1.0 + 1e-5)) : std::numeric_limits<float>::infinity();
+  rayhit.ray.time = 0.0f;
+  rayhit.ray.mask = 0xffffffffu;
+  rayhit.ray.id = 0;
+  rayhit.ray.flags = 0;
+  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &c.context, &rayhit);
+
+  // A primitive referenced from several BVH leaves reports the same hit more than once.
+  const auto begin = hits.begin() + long(first);
+  std::sort(begin, hits.end(), [](const TaoHit& x, const TaoHit& y) {
+    if (x.on_patch != y.on_patch) return x.on_patch < y.on_patch;
+    if (x.step != y.step) return x.step < y.step;
+    if (x.primitive != y.primitive) return x.primitive < y.primitive;
+    return x.distance < y.distance;
+  });
+  hits.erase(std::unique(begin, hits.end()), hits.end());
+  std::sort(hits.begin() + long(first), hits.end(),
+            [](const TaoHit& x, const TaoHit& y) { return x.distance < y.distance; });
+}
+
+}  // namespace impasto

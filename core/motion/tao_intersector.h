@@ -1,0 +1,60 @@
+#pragma once
+// Every intersection of a ray with a time aggregate object (thesis §5.3.2): an Embree 3 scene
+// holding the N_t sampled meshes (one triangle geometry per sample, sharing the TAO's index
+// buffer) and one user geometry of (N_t - 1) * N_E bilinear patches (Eq. 5.2). Traversal
+// never stops at a hit: the triangle filter and the patch callback record the hit in double
+// precision and reject it, so Embree visits every primitive along the ray.
+#include "base/vec.h"
+#include "motion/time_aggregate_object.h"
+
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace impasto {
+
+// One ray / TAO intersection. A triangle hit lies on triangle `primitive` of sample `step`
+// at time t_step; a patch hit on the patch of edge `primitive` between samples `step` and
+// step + 1, at time t = t_i + r (t_{i+1} - t_i) (Eq. 5.3).
+struct TaoHit {
+  double distance;  // ray parameter (the view depth for the renderer's camera rays)
+  double time;      // animation time at which the surface was at this point
+  int step;         // sample index (triangle) or interval index (patch)
+  int primitive;    // triangle index (triangle) or edge index (patch)
+  bool on_patch;
+  double a, b;      // triangle: barycentric (u, v) of corners 1, 2; patch: (r, s) of Eq. 5.2
+  bool operator==(const TaoHit& o) const {
+    return on_patch == o.on_patch && step == o.step && primitive == o.primitive &&
+           distance == o.distance;
+  }
+};
+
+class TaoIntersector {
+ public:
+  // Builds the Embree scene for `tao`, which must outlive the intersector. Throws
+  // std::runtime_error when Embree fails.
+  explicit TaoIntersector(const TimeAggregateObject& tao);
+  ~TaoIntersector();
+  TaoIntersector(const TaoIntersector&) = delete;
+  TaoIntersector& operator=(const TaoIntersector&) = delete;
+
+  // Appends to `hits` every intersection of origin + distance * direction with the TAO for
+  // distance in (t_min, t_max), sorted by distance, each primitive's hit once (Embree may
+  // visit a primitive more than once). Thread-safe.
+  void intersect_all(const Vec3& origin, const Vec3& direction, double t_min, double t_max,
+                     std::vector<TaoHit>& hits) const;
+
+  const TimeAggregateObject& tao() const { return tao_; }
+  // Bytes Embree allocated for this scene (BVH, its own copies), as counted by the device's
+  // memory monitor, plus the float vertex buffer shared with Embree.
+  size_t embree_bytes() const;
+
+  struct Impl;
+
+ private:
+  const TimeAggregateObject& tao_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace impasto

@@ -1,0 +1,226 @@
+#include "motion/traces.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+
+namespace impasto {
+
+namespace {
+
+struct TveEntry {
+  uint64_t tve;  // interval * N_F + triangle
+  int hit;
+  Vec3 barycentric;  // the hit's weights of the triangle's corners
+};
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[size_t(i)] != i) {
+    parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
+    i = parent[size_t(i)];
+  }
+  return i;
+}
+void unite(std::vector<int>& parent, int a, int b) {
+  a = find_root(parent, a), b = find_root(parent, b);
+  if (a != b) parent[size_t(std::max(a, b))] = std::min(a, b);
+}
+
+}  // namespace
+
+std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
+                                               const std::vector<TaoHit>& hits) {
+  std::vector<TraceSegment> segments;
+  if (hits.empty()) return segments;
+  const uint64_t n_f = uint64_t(tao.triangle_count());
+  const int last_interval = tao.sample_count() - 2;
+  thread_local std::vector<TveEntry> entries;
+  entries.clear();
+  for (size_t h = 0; h < hits.size(); ++h) {
+    const TaoHit& hit = hits[h];
+    if (!hit.on_patch) {
+      const Vec3 w(1.0 - hit.a - hit.b, hit.a, hit.b);
+      // The triangle at sample i closes TVE i-1 and opens TVE i.
+      if (hit.step - 1 >= 0)
+        entries.push_back({uint64_t(hit.step - 1) * n_f + uint64_t(hit.primitive), int(h), w});
+      if (hit.step <= last_interval)
+        entries.push_back({uint64_t(hit.step) * n_f + uint64_t(hit.primitive), int(h), w});
+    } else {
+      const auto& edge = tao.edges()[size_t(hit.primitive)];
+      const int begin = tao.edge_triangle_start()[size_t(hit.primitive)];
+      const int end = tao.edge_triangle_start()[size_t(hit.primitive) + 1];
+      for (int k = begin; k < end; ++k) {
+        const int f = tao.edge_triangles()[size_t(k)];
+        const auto& t = tao.triangles()[size_t(f)];
+        Vec3 w(0.0);
+        for (int c = 0; c < 3; ++c) {
+          if (t[c] == edge[0]) w[c] = 1.0 - hit.b;
+          if (t[c] == edge[1]) w[c] = hit.b;
+        }
+        entries.push_back({uint64_t(hit.step) * n_f + uint64_t(f), int(h), w});
+      }
+    }
+  }
+  // Hits are sorted by distance, so a stable sort by TVE keeps each TVE's hits in ray order.
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const TveEntry& a, const TveEntry& b) { return a.tve < b.tve; });
+
+  thread_local std::vector<int> parent;
+  parent.resize(hits.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const double time_tolerance = 1e-9 * (tao.time_end() - tao.time_begin());
+  thread_local std::vector<size_t> kept;
+  for (size_t first = 0; first < entries.size();) {
+    size_t last = first;
+    while (last < entries.size() && entries[last].tve == entries[first].tve) ++last;
+    // Duplicates: one boundary point reported by two primitives of this TVE.
+    kept.clear();
+    for (size_t k = first; k < last; ++k) {
+      if (!kept.empty()) {
+        const TaoHit& a = hits[size_t(entries[kept.back()].hit)];
+        const TaoHit& b = hits[size_t(entries[k].hit)];
+        if (std::abs(a.distance - b.distance) <= 1e-9 * std::max(1.0, std::abs(b.distance)) &&
+            std::abs(a.time - b.time) <= time_tolerance) {
+          unite(parent, entries[kept.back()].hit, entries[k].hit);
+          continue;
+        }
+      }
+      kept.push_back(k);
+    }
+    if (kept.size() % 2 == 0) {
+      const int interval = int(entries[first].tve / n_f);
+      const int triangle = int(entries[first].tve % n_f);
+      for (size_t k = 0; k + 1 < kept.size(); k += 2) {
+        const TveEntry& e0 = entries[kept[k]];
+        const TveEntry& e1 = entries[kept[k + 1]];
+        const TaoHit& h0 = hits[size_t(e0.hit)];
+        const TaoHit& h1 = hits[size_t(e1.hit)];
+        TraceSegment s;
+        s.triangle = triangle;
+        s.interval = interval;
+        const bool swap = h1.time < h0.time;
+        const TaoHit& a = swap ? h1 : h0;
+        const TaoHit& b = swap ? h0 : h1;
+        s.time0 = a.time, s.time1 = b.time;
+        s.depth0 = a.distance, s.depth1 = b.distance;
+        s.barycentric0 = swap ? e1.barycentric : e0.barycentric;
+        s.barycentric1 = swap ? e0.barycentric : e1.barycentric;
+        s.component = e0.hit;  // replaced by the component number below
+        unite(parent, e0.hit, e1.hit);
+        segments.push_back(s);
+      }
+    }
+    first = last;
+  }
+  // Number the components 0, 1, ... in order of their first hit along the ray.
+  thread_local std::vector<int> label;
+  label.assign(hits.size(), -1);
+  int components = 0;
+  for (TraceSegment& s : segments) {
+    const int root = find_root(parent, s.component);
+    if (label[size_t(root)] < 0) label[size_t(root)] = components++;
+    s.component = label[size_t(root)];
+  }
+  return segments;
+}
+
+TracePoint interpolate(const TraceFragment& f, double time) {
+  const double span = f.right.time - f.left.time;
+  const double x = span > 0.0 ? std::clamp((time - f.left.time) / span, 0.0, 1.0) : 0.5;
+  TracePoint p;
+  p.time = span > 0.0 ? std::clamp(time, f.left.time, f.right.time) : f.left.time;
+  p.depth = f.left.depth + x * (f.right.depth - f.left.depth);
+  p.position = f.left.position + x * (f.right.position - f.left.position);
+  const Vec3 n = f.left.normal + x * (f.right.normal - f.left.normal);
+  const double length = glm::length(n);
+  p.normal = length > 0.0 ? n / length : f.left.normal;
+  p.uv = f.left.uv + x * (f.right.uv - f.left.uv);
+  p.motion = f.left.motion + x * (f.right.motion - f.left.motion);
+  p.reference = f.left.reference + x * (f.right.reference - f.left.reference);
+  return p;
+}
+
+TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& s, double time,
+                            const Vec3& origin, const Vec3& direction) {
+  const double span = s.time1 - s.time0;
+  const double x = span > 0.0 ? std::clamp((time - s.time0) / span, 0.0, 1.0) : 0.5;
+  const Vec3 w = s.barycentric0 + x * (s.barycentric1 - s.barycentric0);
+  const auto& t = tao.triangles()[size_t(s.triangle)];
+  const double t_i = tao.times()[size_t(s.interval)], t_next = tao.times()[size_t(s.interval) + 1];
+  const double r = std::clamp((time - t_i) / (t_next - t_i), 0.0, 1.0);
+  TracePoint p;
+  p.time = span > 0.0 ? time : s.time0;
+  p.depth = s.depth0 + x * (s.depth1 - s.depth0);
+  p.position = origin + p.depth * direction;
+  Vec3 n(0.0);
+  for (int c = 0; c < 3; ++c) {
+    const Vec3 n0(tao.normal(s.interval, t[c])), n1(tao.normal(s.interval + 1, t[c]));
+    n += w[c] * (n0 + r * (n1 - n0));
+    p.uv += w[c] * tao.uv(t[c]);
+    p.motion += w[c] * tao.velocity(s.interval, t[c]);
+    p.reference += w[c] * tao.reference_position(t[c]);
+  }
+  const double length = glm::length(n);
+  p.normal = length > 0.0 ? n / length : Vec3(0.0, 0.0, 1.0);
+  return p;
+}
+
+void resample_trace_segments(const TimeAggregateObject& tao,
+                             const std::vector<TraceSegment>& segments, const Vec3& origin,
+                             const Vec3& direction, double time_step, int object,
+                             std::vector<TraceFragment>& fragments) {
+  for (const TraceSegment& s : segments) {
+    TraceFragment f;
+    f.object = object;
+    f.component = s.component;
+    f.triangle = s.triangle;
+    double begin = s.time0;
+    const double last_cut = std::floor(s.time1 / time_step);
+    double cell = std::floor(s.time0 / time_step) + 1.0;
+    TracePoint left = evaluate_segment(tao, s, begin, origin, direction);
+    for (;;) {
+      const double cut = cell * time_step;
+      const bool final_piece = cell > last_cut || !(cut < s.time1);
+      const double end = final_piece ? s.time1 : cut;
+      f.left = left;
+      f.right = evaluate_segment(tao, s, end, origin, direction);
+      f.center = evaluate_segment(tao, s, 0.5 * (begin + end), origin, direction);
+      if (end > begin || s.time1 == s.time0) fragments.push_back(f);
+      if (final_piece) break;
+      left = f.right;
+      begin = end;
+      cell += 1.0;
+    }
+  }
+}
+
+void mark_visible_fragments(std::vector<TraceFragment>& fragments, double time_step) {
+  thread_local std::vector<std::pair<double, int>> order;
+  order.clear();
+  for (size_t i = 0; i < fragments.size(); ++i) {
+    fragments[i].visible = true;
+    order.emplace_back(std::floor(fragments[i].center.time / time_step), int(i));
+  }
+  std::sort(order.begin(), order.end());
+  for (size_t first = 0; first < order.size();) {
+    size_t last = first;
+    while (last < order.size() && order[last].first == order[first].first) ++last;
+    for (size_t a = first; a < last; ++a) {
+      TraceFragment& f = fragments[size_t(order[a].second)];
+      const double t = f.center.time;
+      for (size_t b = first; b < last && f.visible; ++b) {
+        if (a == b) continue;
+        const TraceFragment& g = fragments[size_t(order[b].second)];
+        if (t < g.left.time || t > g.right.time) continue;
+        const double span = g.right.time - g.left.time;
+        const double x = span > 0.0 ? (t - g.left.time) / span : 0.5;
+        const double depth = g.left.depth + x * (g.right.depth - g.left.depth);
+        if (depth < f.center.depth - 1e-9 * std::max(1.0, f.center.depth)) f.visible = false;
+      }
+    }
+    first = last;
+  }
+}
+
+}  // namespace impasto

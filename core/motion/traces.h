@@ -1,0 +1,77 @@
+#pragma once
+// Traces (thesis §5.3.3–5.3.4): the path a pixel's view ray leaves on a moving surface,
+// reconstructed from the ray's TAO hits, connected, and resampled at a scene-wide time step
+// into trace fragments for the effect programs.
+#include "base/vec.h"
+#include "motion/tao_intersector.h"
+#include "motion/time_aggregate_object.h"
+
+#include <vector>
+
+namespace impasto {
+
+// One straight piece of a trace inside one time volume element (TVE): triangle `triangle`
+// swept from sample `interval` to interval + 1. Its end points are a consecutive entry / exit
+// pair of the ray with the TVE, ordered so that time0 <= time1; depth and barycentric
+// coordinates (weights of the triangle's corners) vary linearly in between.
+struct TraceSegment {
+  int triangle = 0;
+  int interval = 0;
+  int component = 0;  // connected component of the object's traces along this ray
+  double time0 = 0.0, time1 = 0.0;
+  double depth0 = 0.0, depth1 = 0.0;
+  Vec3 barycentric0{0.0}, barycentric1{0.0};
+};
+
+// §5.3.3: assigns every hit to the TVEs whose boundary it lies on (a triangle hit at sample i
+// to TVEs i-1 and i, a patch hit to the TVEs of the edge's triangles), sorts each TVE's hits by
+// distance, removes duplicates (one point reported by several primitives of the TVE's boundary,
+// as on shared edges: same distance and time within 1e-9 relative), and pairs them in order
+// into segments. A TVE with an odd number of hits (the ray grazed its boundary) gives none.
+// Segments that share a hit (adjacent TVEs) belong to the same connected component; components
+// are numbered from 0. `hits` are those of one ray, sorted by distance (intersect_all).
+std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
+                                               const std::vector<TaoHit>& hits);
+
+// Surface properties at one point of a trace.
+struct TracePoint {
+  double time = 0.0;      // animation time
+  double depth = 0.0;     // ray parameter (view depth)
+  Vec3 position{0.0};     // world position on the ray
+  Vec3 normal{0.0, 0.0, 1.0};  // unit, interpolated from the vertex normals at this time
+  Vec2 uv{0.0};
+  Vec3 motion{0.0};       // surface velocity, world units per time unit (motion vector)
+  Vec3 reference{0.0};    // the same surface point in the TAO's reference configuration
+};
+
+// A trace fragment (§5.3.4): the part of a segment within one cell [k dt, (k+1) dt) of the
+// scene-wide time grid. left / right are its end points (left.time <= right.time), center the
+// point at the middle time. Occluded fragments are kept and flagged.
+struct TraceFragment {
+  TracePoint left, right, center;
+  int object = 0;     // index of the object (TAO) in the scene
+  int component = 0;  // trace component within the object
+  int triangle = 0;
+  bool visible = true;  // nearest surface of all objects along the ray at center.time
+};
+
+// Linear interpolation of a fragment's end points at `time` (clamped to the fragment); the
+// normal is renormalised. The thesis's INTERPOLATE.
+TracePoint interpolate(const TraceFragment& fragment, double time);
+
+// The trace point of `segment` at `time` in [time0, time1], for the ray origin + depth * direction.
+TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& segment,
+                            double time, const Vec3& origin, const Vec3& direction);
+
+// §5.3.4: cuts every segment at the multiples of `time_step` (> 0) and appends one fragment
+// per piece to `fragments`, tagged with `object`. A segment of zero duration gives one fragment.
+void resample_trace_segments(const TimeAggregateObject& tao,
+                             const std::vector<TraceSegment>& segments, const Vec3& origin,
+                             const Vec3& direction, double time_step, int object,
+                             std::vector<TraceFragment>& fragments);
+
+// Sets `visible` on the fragments of one ray (all objects): a fragment is occluded when another
+// fragment of the same time cell covers its center time at a smaller depth.
+void mark_visible_fragments(std::vector<TraceFragment>& fragments, double time_step);
+
+}  // namespace impasto

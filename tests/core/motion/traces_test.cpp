@@ -1,0 +1,173 @@
+#include "motion/traces.h"
+
+#include "motion/adaptive_sampling.h"
+#include "motion/tao_intersector.h"
+#include "motion_test_meshes.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace impasto {
+namespace {
+
+const double kPi = 3.14159265358979323846;
+
+std::vector<TraceSegment> trace(const TimeAggregateObject& tao, const Vec3& origin,
+                                const Vec3& direction, std::vector<TaoHit>* hits_out = nullptr) {
+  TaoIntersector intersector(tao);
+  std::vector<TaoHit> hits;
+  intersector.intersect_all(origin, direction, 0.0, 1e30, hits);
+  if (hits_out) *hits_out = hits;
+  return build_trace_segments(tao, hits);
+}
+
+// The union of the segments' time intervals, asserting they chain without gaps or overlaps.
+std::pair<double, double> chained_time_range(std::vector<TraceSegment> segments, double tolerance) {
+  std::sort(segments.begin(), segments.end(),
+            [](const TraceSegment& a, const TraceSegment& b) { return a.time0 < b.time0; });
+  for (size_t k = 1; k < segments.size(); ++k)
+    EXPECT_NEAR(segments[k].time0, segments[k - 1].time1, tolerance) << "segment " << k;
+  return {segments.front().time0, segments.back().time1};
+}
+
+TEST(Traces, TranslatingTriangleGivesTheAnalyticCrossingTimes) {
+  // Triangle (-0.5,-0.5) (0.5,-0.5) (0,0.5), moving by (4, 0, 0.3) per time unit from x = -2.
+  // Along y = 0 it spans x in [-0.25, 0.25], so the vertical ray at (0.1, 0) is inside for
+  // t in [(2.1 - 0.25) / 4, (2.1 + 0.25) / 4] = [0.4625, 0.5875].
+  test::MeshData tri;
+  tri.vertices = {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0, 0.5, 0}};
+  tri.triangles = {{0, 1, 2}};
+  const auto motion = [](const Vec3& p, double t) { return p + Vec3(-2 + 4 * t, 0, 0.3 * t); };
+  for (int count : {4, 11, 37}) {
+    const auto tao = test::sample_motion(tri, uniform_sample_times(0.0, 1.0, count), motion);
+    const std::vector<TraceSegment> segments = trace(*tao, {0.1, 0, 5}, {0, 0, -1});
+    ASSERT_FALSE(segments.empty());
+    const auto [enter, exit] = chained_time_range(segments, 1e-12);
+    EXPECT_NEAR(enter, 0.4625, 0.4625 * 1e-9) << count << " samples";
+    EXPECT_NEAR(exit, 0.5875, 0.5875 * 1e-9) << count << " samples";
+    for (const TraceSegment& s : segments) {
+      EXPECT_EQ(s.component, 0);
+      // Depth along the ray from z = 5 to the plane z = 0.3 t.
+      EXPECT_NEAR(s.depth0, 5 - 0.3 * s.time0, 1e-9);
+      EXPECT_NEAR(s.depth1, 5 - 0.3 * s.time1, 1e-9);
+    }
+  }
+}
+
+TEST(Traces, EveryHitKnowsItsTime) {
+  test::MeshData tri;
+  tri.vertices = {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0, 0.5, 0}};
+  tri.triangles = {{0, 1, 2}};
+  const auto tao = test::sample_motion(tri, uniform_sample_times(0.0, 1.0, 11), [](const Vec3& p, double t) {
+    return p + Vec3(-2 + 4 * t, 0, 0.3 * t);
+  });
+  std::vector<TaoHit> hits;
+  trace(*tao, {0.1, 0, 5}, {0, 0, -1}, &hits);
+  // Two patch crossings (Eq. 5.3) and the samples t_i in between (triangles).
+  int patches = 0, triangles = 0;
+  for (const TaoHit& h : hits) {
+    if (h.on_patch) {
+      ++patches;
+      EXPECT_NEAR(h.time, tao->times()[size_t(h.step)] + h.a * 0.1, 1e-15);
+    } else {
+      ++triangles;
+      EXPECT_EQ(h.time, tao->times()[size_t(h.step)]);
+      EXPECT_GT(h.time, 0.4625);
+      EXPECT_LT(h.time, 0.5875);
+    }
+    EXPECT_NEAR(h.distance, 5 - 0.3 * h.time, 1e-9);
+  }
+  EXPECT_EQ(patches, 2);
+  EXPECT_EQ(triangles, 1);  // t = 0.5 only
+}
+
+// A rectangle [0.2, 1.2] x [-0.1, 0.1] spinning about z at omega: the vertical ray at polar
+// (rho, phi) sees it for phi - theta in [-asin(0.1 / rho), asin(0.1 / rho)].
+double rod_trace_error(int samples) {
+  test::MeshData rod;
+  rod.vertices = {{0.2, -0.1, 0}, {1.2, -0.1, 0}, {1.2, 0.1, 0}, {0.2, 0.1, 0}};
+  rod.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const double omega = kPi;  // half a turn per time unit
+  const auto tao = test::sample_motion(rod, uniform_sample_times(0.0, 1.0, samples),
+                                       [&](const Vec3& p, double t) { return test::rotate_z(p, omega * t); });
+  const double rho = 0.7, phi = 1.0;
+  const std::vector<TraceSegment> segments =
+      trace(*tao, {rho * std::cos(phi), rho * std::sin(phi), 3}, {0, 0, -1});
+  if (segments.empty()) return 1e9;
+  const auto [enter, exit] = chained_time_range(segments, 1e-9);
+  const double half = std::asin(0.1 / rho);
+  return std::max(std::abs(enter - (phi - half) / omega), std::abs(exit - (phi + half) / omega));
+}
+
+TEST(Traces, RotatingRodConvergesToTheAnalyticTrace) {
+  const double e9 = rod_trace_error(9), e17 = rod_trace_error(17), e33 = rod_trace_error(33),
+               e129 = rod_trace_error(129);
+  EXPECT_LT(e17, e9);
+  EXPECT_LT(e33, e17);
+  EXPECT_LT(e129, e33);
+  EXPECT_LT(e129, 1e-4);
+  // Linear interpolation of a rotation: the error falls with the square of the step.
+  EXPECT_LT(e129, e33 / 8);
+}
+
+TEST(Traces, SharedEdgeHitAtASampleTimeIsCountedOnce) {
+  // Square of two triangles split by the diagonal y = x, translating along x; at t = 0.5 (a
+  // sample) the diagonal passes exactly through the ray at the origin.
+  test::MeshData square;
+  square.vertices = {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const auto tao = test::sample_motion(square, uniform_sample_times(0.0, 1.0, 5),
+                                       [](const Vec3& p, double t) { return p + Vec3(-2 + 4 * t, 0, 0); });
+  std::vector<TaoHit> hits;
+  const std::vector<TraceSegment> segments = trace(*tao, {0, 0, 5}, {0, 0, -1}, &hits);
+  ASSERT_EQ(segments.size(), 2u);
+  const auto [enter, exit] = chained_time_range(segments, 1e-12);
+  EXPECT_NEAR(enter, 0.375, 1e-12);
+  EXPECT_NEAR(exit, 0.625, 1e-12);
+  double duration = 0.0;
+  std::set<int> components;
+  for (const TraceSegment& s : segments) {
+    duration += s.time1 - s.time0;
+    components.insert(s.component);
+    EXPECT_GT(s.time1 - s.time0, 0.1);
+  }
+  EXPECT_NEAR(duration, 0.25, 1e-12);  // no piece counted twice
+  EXPECT_EQ(components.size(), 1u);    // connected through the shared edge
+  // The raw hits do contain the same point several times (patches and triangles).
+  int at_half = 0;
+  for (const TaoHit& h : hits) at_half += std::abs(h.time - 0.5) < 1e-12;
+  EXPECT_GE(at_half, 3);
+}
+
+TEST(Traces, OccludedFragmentsAreKeptAndMarked) {
+  // A closed box translating across the ray: while the box covers the ray, the front face is
+  // seen and the back face is hidden.
+  const test::MeshData cube = test::box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}, 2);
+  const auto tao = test::sample_motion(cube, uniform_sample_times(0.0, 1.0, 9),
+                                       [](const Vec3& p, double t) { return p + Vec3(-2 + 4 * t, 0, 0); });
+  const Vec3 origin(0.05, 0.1, 5), direction(0, 0, -1);
+  const std::vector<TraceSegment> segments = trace(*tao, origin, direction);
+  std::vector<TraceFragment> fragments;
+  resample_trace_segments(*tao, segments, origin, direction, 0.01, 0, fragments);
+  mark_visible_fragments(fragments, 0.01);
+  double visible = 0.0, hidden = 0.0;
+  for (const TraceFragment& f : fragments) {
+    EXPECT_LE(f.right.time - f.left.time, 0.01 + 1e-12);
+    EXPECT_GE(f.left.time, 0.0);
+    (f.visible ? visible : hidden) += f.right.time - f.left.time;
+    // The side faces, parallel to the ray and to the motion, pass it in a single instant.
+    if (f.right.time == f.left.time) continue;
+    if (f.visible) EXPECT_NEAR(f.center.depth, 4.5, 1e-9);
+    else EXPECT_NEAR(f.center.depth, 5.5, 1e-9);
+    EXPECT_NEAR(glm::length(f.center.motion - Vec3(4, 0, 0)), 0.0, 1e-9);
+  }
+  // x = 0.05 is inside the box for t in [(2.05 - 0.5) / 4, (2.05 + 0.5) / 4].
+  EXPECT_NEAR(visible, 0.25, 1e-9);
+  EXPECT_NEAR(hidden, 0.25, 1e-9);
+}
+
+}  // namespace
+}  // namespace impasto
