@@ -93,13 +93,48 @@ void emit(std::vector<CoverageFragment>& out, const Vec3& color, double coverage
   out.push_back({Vec3f(color), float(std::min(coverage, 1.0)), depth});
 }
 
-// Algorithm 6: every time of the fragment moves by -|v_motion(center)| * magnitude.
+// Algorithm 6: times move by -|v_motion| * magnitude. Each end point moves by its own motion
+// vector, so that neighbouring fragments, which share end points, stay joined.
 TraceFragment time_shifted(TraceFragment f, double magnitude) {
-  const double shift = -glm::length(f.center.motion) * magnitude;
-  f.left.time += shift;
-  f.right.time += shift;
-  f.center.time += shift;
+  f.left.time -= glm::length(f.left.motion) * magnitude;
+  f.right.time -= glm::length(f.right.motion) * magnitude;
+  f.center.time -= glm::length(f.center.motion) * magnitude;
+  if (f.right.time < f.left.time) std::swap(f.left, f.right);
   return f;
+}
+
+// Algorithm 5: a seed vertex whose reference position lies within line_width of a fragment's
+// path over the reference surface has passed under this pixel. The trace passes the seed over
+// several fragments; each seed emits once per trace component, from the fragment that passes
+// it closest, so that the coverage does not depend on the resampling step.
+void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
+                     const SurfaceShader& shader, const std::vector<TraceFragment>& fragments,
+                     const Vec3& view_direction, std::vector<CoverageFragment>& out) {
+  thread_local std::vector<std::pair<int, std::pair<double, size_t>>> closest;  // component
+  for (int v : e.seed_vertices) {
+    closest.clear();
+    const Vec3& seed = tao.reference_position(v);
+    for (size_t k = 0; k < fragments.size(); ++k) {
+      const TraceFragment& f = fragments[k];
+      if (!f.visible && !e.include_occluded) continue;
+      if (!(f.center.time >= e.time_begin && f.center.time <= e.time_end)) continue;
+      if (!(e.time - f.center.time < e.line_length)) continue;
+      const double d = distance_to_segment(seed, f.left.reference, f.right.reference);
+      if (!(d < e.line_width)) continue;
+      auto it = std::find_if(closest.begin(), closest.end(),
+                             [&](const auto& c) { return c.first == f.component; });
+      if (it == closest.end()) closest.push_back({f.component, {d, k}});
+      else if (d < it->second.first) it->second = {d, k};
+    }
+    for (const auto& c : closest) {
+      const TraceFragment& f = fragments[c.second.second];
+      const double x = c.second.first / e.line_width;
+      const double age = e.time - f.center.time;
+      const double age_falloff = std::clamp(1.0 - age / e.line_length, 0.0, 1.0);
+      emit(out, shade(shader, f.center, view_direction),
+           e.opacity * (1.0 - x * x) * age_falloff, f.center.depth);
+    }
+  }
 }
 
 }  // namespace
@@ -131,23 +166,8 @@ void run_motion_effect(const MotionEffect& e, const TimeAggregateObject& tao,
         emit(out, shade(shader, p, view_direction), e.opacity * coverage, p.depth);
         break;
       }
-      case MotionEffectKind::SpeedLines: {
-        // Algorithm 5: a seed vertex whose reference position lies within line_width of the
-        // fragment's path over the reference surface has passed under this pixel.
-        if (!(f.center.time >= e.time_begin && f.center.time <= e.time_end)) break;
-        const double age = e.time - f.center.time;
-        if (!(age < e.line_length)) break;
-        const double age_falloff = std::clamp(1.0 - age / e.line_length, 0.0, 1.0);
-        for (int v : e.seed_vertices) {
-          const double d = distance_to_segment(tao.reference_position(v), f.left.reference,
-                                               f.right.reference);
-          if (!(d < e.line_width)) continue;
-          const double x = d / e.line_width;
-          emit(out, shade(shader, f.center, view_direction),
-               e.opacity * (1.0 - x * x) * age_falloff, f.center.depth);
-        }
-        break;
-      }
+      case MotionEffectKind::SpeedLines:
+        break;  // below: it compares fragments with each other
       case MotionEffectKind::Stroboscopic: {
         // Algorithm 7: images at the multiples of the spacing inside [left, right).
         if (!(f.left.time < e.time - e.strobe_length)) break;
@@ -168,6 +188,7 @@ void run_motion_effect(const MotionEffect& e, const TimeAggregateObject& tao,
       }
     }
   }
+  if (e.kind == MotionEffectKind::SpeedLines) run_speed_lines(e, tao, shader, fragments, view_direction, out);
 }
 
 }  // namespace impasto

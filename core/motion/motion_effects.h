@@ -38,7 +38,7 @@ struct MotionEffect {
   // time" of the frame.
   double time = 0.0;
   // Algorithm 6 (time shift), applied to the fragments before the program runs: every time of
-  // a fragment moves by -|motion at its center| * time_shift, so a negative magnitude shows
+  // a fragment moves by -|motion| * time_shift (each end point by its own motion vector), so a negative magnitude shows
   // fast parts where they were earlier: they lag behind (Fig. 5.9 b). Units: time per speed.
   double time_shift = 0.0;
   // Motion blur: w(t) sampled at `weights.size()` (>= 2) evenly spaced times over the finite
@@ -46,7 +46,12 @@ struct MotionEffect {
   // height 1 / (time_end - time_begin) is a box-filter shutter.
   std::vector<double> weights;
   // Speed lines (Algorithm 5): seed vertices, the distance below which a seed's trail covers
-  // the pixel (reference-configuration units) and the trail's duration (time units).
+  // the pixel (reference-configuration units) and the trail's duration (time units). A
+  // fragment whose center time t satisfies time - t < line_length and whose path over the
+  // reference surface passes within line_width of a seed emits colour SHADE(center) with
+  // coverage (1 - (distance / line_width)^2) * clamp(1 - (time - t) / line_length, 0, 1),
+  // once per seed and trace component (the closest fragment). As in the text, future times
+  // also qualify: time_end = time keeps the lines behind the object.
   std::vector<int> seed_vertices;
   double line_width = 0.05;
   double line_length = 1.0;

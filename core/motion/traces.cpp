@@ -74,19 +74,39 @@ std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
   for (size_t first = 0; first < entries.size();) {
     size_t last = first;
     while (last < entries.size() && entries[last].tve == entries[first].tve) ++last;
-    // Duplicates: one boundary point reported by two primitives of this TVE.
+    // Duplicates: one boundary point reported by several primitives of this TVE (shared edges,
+    // or an edge at a sample time, seen by its patches and its triangles). Distances of
+    // coincident points differ by rounding only, so ties are compared with every kept hit of
+    // (nearly) the same distance, not just the last one.
+    const auto same_distance = [&](const TaoHit& a, const TaoHit& b) {
+      return std::abs(a.distance - b.distance) <= 1e-9 * std::max(1.0, std::abs(b.distance));
+    };
     kept.clear();
     for (size_t k = first; k < last; ++k) {
-      if (!kept.empty()) {
-        const TaoHit& a = hits[size_t(entries[kept.back()].hit)];
-        const TaoHit& b = hits[size_t(entries[k].hit)];
-        if (std::abs(a.distance - b.distance) <= 1e-9 * std::max(1.0, std::abs(b.distance)) &&
-            std::abs(a.time - b.time) <= time_tolerance) {
-          unite(parent, entries[kept.back()].hit, entries[k].hit);
-          continue;
+      const TaoHit& b = hits[size_t(entries[k].hit)];
+      bool duplicate = false;
+      for (size_t j = kept.size(); j-- > 0;) {
+        const TaoHit& a = hits[size_t(entries[kept[j]].hit)];
+        if (!same_distance(a, b)) break;
+        if (std::abs(a.time - b.time) <= time_tolerance) {
+          unite(parent, entries[kept[j]].hit, entries[k].hit);
+          duplicate = true;
+          break;
         }
       }
-      kept.push_back(k);
+      if (!duplicate) kept.push_back(k);
+    }
+    // Hits at the same distance (a surface moving within its own plane, seen face on) are
+    // ordered by time: the trace runs through them in time order.
+    for (size_t run = 0; run < kept.size();) {
+      size_t end = run + 1;
+      while (end < kept.size() && same_distance(hits[size_t(entries[kept[end - 1]].hit)],
+                                                hits[size_t(entries[kept[end]].hit)]))
+        ++end;
+      std::sort(kept.begin() + long(run), kept.begin() + long(end), [&](size_t x, size_t y) {
+        return hits[size_t(entries[x].hit)].time < hits[size_t(entries[y].hit)].time;
+      });
+      run = end;
     }
     if (kept.size() % 2 == 0) {
       const int interval = int(entries[first].tve / n_f);

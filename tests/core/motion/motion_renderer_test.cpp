@@ -1,0 +1,336 @@
+#include "motion/motion_renderer.h"
+
+#include "../test_util.h"
+#include "motion/adaptive_sampling.h"
+#include "motion/coverage_composite.h"
+#include "motion_test_meshes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace impasto {
+namespace {
+
+// A unit square at z = 0 sliding along x from -2 to 2 over t in [0, 1], seen from z = 5.
+test::MeshData unit_square() {
+  test::MeshData m;
+  m.vertices = {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  return m;
+}
+Vec3 slide(const Vec3& p, double t) { return p + Vec3(-2 + 4 * t, 0, 0); }
+
+// The times at which the sliding square covers the point q of the plane z = 0, within [0, 1].
+std::pair<double, double> covered_times(const Vec3& q) {
+  if (std::abs(q.y) > 0.5) return {0.0, 0.0};
+  return {std::clamp((q.x + 1.5) / 4, 0.0, 1.0), std::clamp((q.x + 2.5) / 4, 0.0, 1.0)};
+}
+
+SurfaceShader lit_shader() {
+  SurfaceShader s;
+  s.base_color = Vec3(0.9, 0.6, 0.3);
+  s.ambient = Vec3(0.2);
+  s.lights.push_back({true, glm::normalize(Vec3(0.3, 0.5, 1.0)), Vec3(0.8)});
+  s.lights.push_back({false, Vec3(2, -1, 3), Vec3(0.3, 0.3, 0.5)});
+  return s;
+}
+
+TEST(MotionRenderer, BoxMotionBlurCoverageIsTheFractionOfTimeCovered) {
+  const Camera camera = test::camera_at({0, 0, 5}, 48, 36);
+  MotionObject square;
+  square.tao = test::sample_motion(unit_square(), uniform_sample_times(0.0, 1.0, 100), slide);
+  square.shader.base_color = Vec3(1.0);
+  square.shader.ambient = Vec3(1.0);
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.0;
+  blur.time_end = 1.0;
+  blur.weights = {1.0, 1.0};  // box of height 1 / (time_end - time_begin)
+  square.effects = {blur};
+  MotionRenderSettings settings;
+  settings.trace_time_step = 0.003;
+  MotionRenderer renderer(camera, {square}, settings);
+  ASSERT_TRUE(renderer.render());
+  int covered = 0;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec3 q = camera.unproject({x + 0.5, y + 0.5}, 5.0);
+      if (std::abs(std::abs(q.y) - 0.5) < 1e-6) continue;
+      const auto [t0, t1] = covered_times(q);
+      const Vec4f p = renderer.combined().at(x, y);
+      EXPECT_NEAR(p.a, t1 - t0, 1e-3) << x << ", " << y;
+      EXPECT_NEAR(p.r, p.a, 1e-5);  // white, unlit: colour = coverage
+      covered += p.a > 0.0f;
+    }
+  EXPECT_GT(covered, 100);
+}
+
+TEST(MotionRenderer, BlurWeightsShapeTheCoverage) {
+  // A ramp w(t) = t over [0, 1]: the coverage is the integral of t over the covered times.
+  const Camera camera = test::camera_at({0, 0, 5}, 24, 18);
+  MotionObject square;
+  square.tao = test::sample_motion(unit_square(), uniform_sample_times(0.0, 1.0, 20), slide);
+  square.shader.ambient = Vec3(1.0);
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.0;
+  blur.time_end = 1.0;
+  blur.weights = {0.0, 0.5, 1.0};
+  square.effects = {blur};
+  MotionRenderer renderer(camera, {square}, {});
+  renderer.render();
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec3 q = camera.unproject({x + 0.5, y + 0.5}, 5.0);
+      if (std::abs(std::abs(q.y) - 0.5) < 1e-6) continue;
+      const auto [t0, t1] = covered_times(q);
+      EXPECT_NEAR(renderer.combined().at(x, y).a, 0.5 * (t1 * t1 - t0 * t0), 1e-5);
+    }
+}
+
+// The plain static render of sample `i`: nearest triangle hit per pixel in double precision,
+// normal from the sample's vertex normals, the same shader.
+TEST(MotionRenderer, InstantRenderAtASampleTimeEqualsTheStaticRender) {
+  const Camera camera = test::camera_at({0, 0, 6}, 64, 48);
+  const test::MeshData ball = test::uv_sphere(10, 16, 0.8);
+  const auto motion = [](const Vec3& p, double t) {
+    return test::rotate_y(test::rotate_z(p, 2.0 * t), 1.0 * t) + Vec3(-1.0 + 2.0 * t, 0.2 * t, 0.0);
+  };
+  const std::vector<double> times = uniform_sample_times(0.0, 1.0, 21);
+  MotionObject object;
+  object.tao = test::sample_motion(ball, times, motion);
+  object.shader = lit_shader();
+  const int sample = 8;
+  MotionEffect instant;
+  instant.time = times[sample];
+  object.effects = {instant};
+  MotionRenderer renderer(camera, {object}, {});
+  renderer.render();
+  const TimeAggregateObject& tao = *object.tao;
+  int hit_pixels = 0, mismatches = 0;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec3 o = camera.unproject({x + 0.5, y + 0.5}, 0.0);
+      const Vec3 d = camera.unproject({x + 0.5, y + 0.5}, 1.0) - o;
+      double best = 1e30;
+      TracePoint point;
+      for (const auto& t : tao.triangles()) {
+        const Vec3 p0 = tao.position(sample, t[0]);
+        const Vec3 e1 = tao.position(sample, t[1]) - p0, e2 = tao.position(sample, t[2]) - p0;
+        const Vec3 pv = glm::cross(d, e2);
+        const double det = glm::dot(e1, pv);
+        if (det == 0.0) continue;
+        const Vec3 tv = o - p0, qv = glm::cross(tv, e1);
+        const double u = glm::dot(tv, pv) / det, v = glm::dot(d, qv) / det;
+        const double depth = glm::dot(e2, qv) / det;
+        if (u < 0 || v < 0 || u + v > 1 || depth <= 0 || depth >= best) continue;
+        best = depth;
+        point.depth = depth;
+        point.position = o + depth * d;
+        point.normal = glm::normalize((1 - u - v) * Vec3(tao.normal(sample, t[0])) +
+                                      u * Vec3(tao.normal(sample, t[1])) +
+                                      v * Vec3(tao.normal(sample, t[2])));
+      }
+      const Vec4f p = renderer.combined().at(x, y);
+      if (best == 1e30) {
+        mismatches += p.a != 0.0f;
+        continue;
+      }
+      ++hit_pixels;
+      const Vec3 expected = shade(object.shader, point, d);
+      const bool same = std::abs(p.a - 1.0f) < 1e-6f &&
+                        glm::length(Vec3(Vec3f(p)) - expected) < 1e-5 &&
+                        std::abs(renderer.depth().at(x, y) - point.depth) < 1e-5;
+      mismatches += !same;
+    }
+  EXPECT_GT(hit_pixels, 300);
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST(MotionRenderer, StroboscopicImagesAreInstantRendersAtTheStrobeTimes) {
+  const Camera camera = test::camera_at({0, 0, 5}, 48, 36);
+  MotionObject square;
+  square.tao = test::sample_motion(unit_square(), uniform_sample_times(0.0, 1.0, 11), slide);
+  square.shader.ambient = Vec3(1.0);
+  MotionEffect strobe;
+  strobe.kind = MotionEffectKind::Stroboscopic;
+  strobe.time = 1.0;
+  strobe.strobe_length = 0.3;  // images earlier than t = 0.7 only (Algorithm 7)
+  strobe.strobe_spacing = 0.25;
+  square.effects = {strobe};
+  MotionRenderer renderer(camera, {square}, {});
+  renderer.render();
+  int covered = 0;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec3 q = camera.unproject({x + 0.5, y + 0.5}, 5.0);
+      const auto [t0, t1] = covered_times(q);
+      bool expected = false;
+      for (double instant : {0.0, 0.25, 0.5}) expected |= t0 <= instant && instant <= t1 && t1 > t0;
+      if (std::abs(std::abs(q.y) - 0.5) < 1e-6) continue;
+      bool boundary = false;
+      for (double instant : {0.0, 0.25, 0.5})
+        boundary |= std::abs(t0 - instant) < 1e-6 || std::abs(t1 - instant) < 1e-6;
+      if (boundary) continue;
+      EXPECT_NEAR(renderer.combined().at(x, y).a, expected ? 1.0 : 0.0, 1e-6) << x << ", " << y;
+      covered += expected;
+    }
+  EXPECT_GT(covered, 50);
+}
+
+TEST(MotionRenderer, SpeedLineFollowsTheSeedVertexAndFadesWithAge) {
+  const Camera camera = test::camera_at({0, 0, 5}, 96, 72);
+  MotionObject square;
+  square.tao = test::sample_motion(unit_square(), uniform_sample_times(0.0, 1.0, 11), slide);
+  square.shader.ambient = Vec3(1.0);
+  MotionEffect lines;
+  lines.kind = MotionEffectKind::SpeedLines;
+  lines.time = 1.0;
+  lines.seed_vertices = {0};  // the corner (-0.5, -0.5): its path is the line y = -0.5
+  lines.line_width = 0.1;
+  lines.line_length = 1.0;
+  square.effects = {lines};
+  MotionRenderSettings settings;
+  settings.trace_time_step = 0.002;
+  MotionRenderer renderer(camera, {square}, settings);
+  renderer.render();
+  int on_line = 0;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec3 q = camera.unproject({x + 0.5, y + 0.5}, 5.0);
+      const double offset = q.y + 0.5;  // distance from the seed's path, inside the square
+      const float alpha = renderer.combined().at(x, y).a;
+      if (offset < 0.0 || offset >= lines.line_width) {
+        EXPECT_EQ(alpha, 0.0f) << x << ", " << y;
+        continue;
+      }
+      // The corner passed x = q.x at t = (q.x + 2.5) / 4; the nearest fragment lies
+      // within the trace step of that time.
+      const double t_pass = (q.x + 2.5) / 4;
+      if (t_pass < 0.0 || t_pass > 1.0) continue;
+      const double x_over_w = offset / lines.line_width;
+      EXPECT_NEAR(alpha, (1 - x_over_w * x_over_w) * (1.0 - (1.0 - t_pass)), 0.02) << x << ", " << y;
+      ++on_line;
+    }
+  EXPECT_GT(on_line, 10);
+}
+
+TEST(MotionRenderer, TimeShiftMovesFastPartsBackInTime) {
+  // Uniform speed 4: a shift magnitude of -0.05 shows the square as it was 0.2 earlier.
+  const Camera camera = test::camera_at({0, 0, 5}, 48, 36);
+  MotionObject shifted, reference;
+  shifted.tao = reference.tao =
+      test::sample_motion(unit_square(), uniform_sample_times(0.0, 1.0, 11), slide);
+  MotionEffect instant;
+  instant.time = 0.6;
+  instant.time_shift = -0.05;
+  shifted.effects = {instant};
+  instant.time = 0.4;
+  instant.time_shift = 0.0;
+  reference.effects = {instant};
+  MotionRenderer a(camera, {shifted}, {}), b(camera, {reference}, {});
+  a.render();
+  b.render();
+  int covered = 0;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const auto [t0, t1] = covered_times(camera.unproject({x + 0.5, y + 0.5}, 5.0));
+      if (std::abs(t0 - 0.4) < 1e-9 || std::abs(t1 - 0.4) < 1e-9) continue;  // on the edge
+      EXPECT_NEAR(a.combined().at(x, y).a, b.combined().at(x, y).a, 1e-6) << x << ", " << y;
+      covered += b.combined().at(x, y).a > 0.5f;
+    }
+  EXPECT_GT(covered, 20);
+}
+
+TEST(CoverageComposite, AddsCoverageFrontToBackClampedAtOne) {
+  std::vector<CoverageFragment> f = {{Vec3f(0, 0, 1), 0.5f, 3.0},
+                                     {Vec3f(1, 0, 0), 0.4f, 1.0},
+                                     {Vec3f(0, 1, 0), 0.4f, 2.0},
+                                     {Vec3f(1, 1, 1), 1.0f, 0.5 + 3.0}};
+  const CoveragePixel p = composite_coverage(f, 1e10);
+  EXPECT_FLOAT_EQ(p.rgba.a, 1.0f);
+  EXPECT_FLOAT_EQ(p.rgba.r, 0.4f);
+  EXPECT_FLOAT_EQ(p.rgba.g, 0.4f);
+  EXPECT_NEAR(p.rgba.b, 0.2f, 1e-6f);  // the third fragment is cut back to 0.2
+  EXPECT_EQ(p.depth, 1.0);
+  std::vector<CoverageFragment> none;
+  EXPECT_EQ(composite_coverage(none, 1e10).depth, 1e10);
+}
+
+TEST(MotionRenderer, SubPixelRaysAverageCoverage) {
+  // An edge of the still square through the middle of a pixel: 4 rays, 2 inside.
+  const Camera camera = test::camera_at({0, 0, 5}, 40, 30);
+  const Vec3 edge = camera.unproject({20.0, 15.5}, 5.0);  // pixel column 20's left side
+  test::MeshData still = unit_square();
+  MotionObject object;
+  object.tao = test::sample_motion(still, {0.0, 1.0}, [&](const Vec3& p, double) {
+    return p + Vec3(edge.x + 0.5, 0, 0);  // left side of the square at x = edge.x + 0 ... moved
+  });
+  MotionEffect instant;
+  instant.time = 0.5;
+  object.effects = {instant};
+  MotionRenderSettings settings;
+  settings.rays_per_pixel = 4;
+  // The square spans x in [edge.x, edge.x + 1]: pixel 19 lies outside, pixel 20 inside.
+  MotionRenderer renderer(camera, {object}, settings);
+  renderer.render();
+  EXPECT_EQ(renderer.combined().at(19, 15).a, 0.0f);
+  EXPECT_EQ(renderer.combined().at(20, 15).a, 1.0f);
+  // Shift by half a pixel: the pixel is half covered.
+  const Vec3 half = camera.unproject({20.5, 15.5}, 5.0);
+  object.tao = test::sample_motion(still, {0.0, 1.0}, [&](const Vec3& p, double) {
+    return p + Vec3(half.x + 0.5, 0, 0);
+  });
+  MotionRenderer shifted(camera, {object}, settings);
+  shifted.render();
+  EXPECT_FLOAT_EQ(shifted.combined().at(20, 15).a, 0.5f);
+}
+
+TEST(MotionRenderer, ReportsProgressAndCancels) {
+  const Camera camera = test::camera_at({0, 0, 5}, 64, 64);
+  MotionObject square;
+  square.tao = test::sample_motion(unit_square(), uniform_sample_times(0.0, 1.0, 11), slide);
+  square.effects = {MotionEffect{}};
+  MotionRenderSettings settings;
+  settings.tile_size = 16;
+  MotionRenderer renderer(camera, {square}, settings);
+  int calls = 0, last = -1;
+  EXPECT_TRUE(renderer.render([&](int done, int total) {
+    EXPECT_EQ(total, 16);
+    EXPECT_GE(done, last);
+    last = done;
+    ++calls;
+    return true;
+  }));
+  EXPECT_EQ(last, 16);
+  EXPECT_GE(calls, 2);
+  MotionRenderer cancelled(camera, {square}, settings);
+  EXPECT_FALSE(cancelled.render([](int, int) { return false; }));
+}
+
+TEST(MotionRenderer, RejectsBadSettingsAndEffects) {
+  const Camera camera = test::camera_at({0, 0, 5}, 16, 16);
+  MotionObject square;
+  square.tao = test::sample_motion(unit_square(), uniform_sample_times(0.0, 1.0, 3), slide);
+  MotionRenderSettings settings;
+  settings.rays_per_pixel = 3;
+  EXPECT_THROW(MotionRenderer(camera, {square}, settings), std::invalid_argument);
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;  // infinite range, no weights
+  square.effects = {blur};
+  EXPECT_THROW(MotionRenderer(camera, {square}, {}), std::invalid_argument);
+  MotionEffect lines;
+  lines.kind = MotionEffectKind::SpeedLines;
+  lines.seed_vertices = {7};
+  square.effects = {lines};
+  EXPECT_THROW(MotionRenderer(camera, {square}, {}), std::invalid_argument);
+  MotionObject empty;
+  EXPECT_THROW(MotionRenderer(camera, {empty}, {}), std::invalid_argument);
+  EXPECT_THROW(parse_motion_effect_kind("BLUR"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace impasto
