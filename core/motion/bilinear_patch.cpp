@@ -10,24 +10,43 @@ namespace {
 double cross2(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
 }  // namespace
 
+PatchRay::PatchRay(const Vec3& o, const Vec3& d)
+    : origin(o), direction(d), length2(glm::dot(d, d)), u1(0.0), u2(0.0) {
+  if (!(length2 > 0.0)) return;
+  const Vec3 w = d / std::sqrt(length2);
+  const Vec3 helper = std::abs(w.x) < 0.6 ? Vec3(1, 0, 0)
+                      : std::abs(w.y) < 0.6 ? Vec3(0, 1, 0)
+                                            : Vec3(0, 0, 1);
+  u1 = glm::normalize(glm::cross(w, helper));
+  u2 = glm::cross(w, u1);
+}
+
 int intersect_bilinear_patch(const BilinearPatch& patch, const Vec3& origin,
                              const Vec3& direction, double t_min, double t_max,
                              PatchHit hits[2]) {
+  return intersect_bilinear_patch(patch, PatchRay(origin, direction), t_min, t_max, hits);
+}
+
+int intersect_bilinear_patch(const BilinearPatch& patch, const PatchRay& ray, double t_min,
+                             double t_max, PatchHit hits[2]) {
   // Project onto the plane orthogonal to the ray through its origin: the ray becomes the
   // point 0, and the patch a 2-D bilinear map q(r, s) = A + r B + s C + r s D that must vanish.
-  const double length2 = glm::dot(direction, direction);
-  if (!(length2 > 0.0)) return 0;
-  const Vec3 w = direction / std::sqrt(length2);
-  const Vec3 helper = std::abs(w.x) < 0.6 ? Vec3(1, 0, 0) : (std::abs(w.y) < 0.6 ? Vec3(0, 1, 0)
-                                                                                 : Vec3(0, 0, 1));
-  const Vec3 u1 = glm::normalize(glm::cross(w, helper));
-  const Vec3 u2 = glm::cross(w, u1);
+  if (!(ray.length2 > 0.0)) return 0;
+  const Vec3& origin = ray.origin;
+  const Vec3& direction = ray.direction;
+  const double length2 = ray.length2;
   const auto project = [&](const Vec3& p) {
     const Vec3 d = p - origin;
-    return Vec2(glm::dot(d, u1), glm::dot(d, u2));
+    return Vec2(glm::dot(d, ray.u1), glm::dot(d, ray.u2));
   };
   const Vec2 q00 = project(patch.p00), q01 = project(patch.p01), q10 = project(patch.p10),
              q11 = project(patch.p11);
+  // The patch lies in the convex hull of its corners: no hit if 0 is outside their box.
+  if ((q00.x > 0 && q01.x > 0 && q10.x > 0 && q11.x > 0) ||
+      (q00.x < 0 && q01.x < 0 && q10.x < 0 && q11.x < 0) ||
+      (q00.y > 0 && q01.y > 0 && q10.y > 0 && q11.y > 0) ||
+      (q00.y < 0 && q01.y < 0 && q10.y < 0 && q11.y < 0))
+    return 0;
   const Vec2 A = q00, B = q10 - q00, C = q01 - q00, D = q11 - q10 - q01 + q00;
   // For fixed s the map is affine in r: (A + s C) + r (B + s D) = 0 has a solution iff the two
   // vectors are parallel: (A + s C) x (B + s D) = 0, a quadratic a s^2 + b s + c = 0.

@@ -20,6 +20,15 @@ struct PatchHit {
   double r, s;      // patch parameters in [0, 1]
 };
 
+// A ray with the orthonormal frame the patch test projects onto, computed once per ray.
+struct PatchRay {
+  // `direction` need not have unit length; a zero direction gives a ray that hits nothing.
+  PatchRay(const Vec3& origin, const Vec3& direction);
+  Vec3 origin, direction;
+  double length2;  // |direction|^2
+  Vec3 u1, u2;     // unit vectors orthogonal to the direction and to each other
+};
+
 // Every intersection of the ray origin + distance * direction, distance in (t_min, t_max),
 // with the patch: up to two (the roots of the quadratic in s). Writes them to hits in order of
 // distance and returns their count. `direction` need not have unit length. A degenerate patch
@@ -27,5 +36,7 @@ struct PatchHit {
 int intersect_bilinear_patch(const BilinearPatch& patch, const Vec3& origin,
                              const Vec3& direction, double t_min, double t_max,
                              PatchHit hits[2]);
+int intersect_bilinear_patch(const BilinearPatch& patch, const PatchRay& ray, double t_min,
+                             double t_max, PatchHit hits[2]);
 
 }  // namespace impasto

@@ -56,6 +56,22 @@ void validate_motion_effect(const MotionEffect& e, const TimeAggregateObject& ta
   }
 }
 
+std::pair<double, double> effect_time_range(const MotionEffect& e) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (e.time_shift != 0.0) return {-inf, inf};
+  switch (e.kind) {
+    case MotionEffectKind::InstantRender:
+      return {e.time, e.time};
+    case MotionEffectKind::MotionBlur:
+      return {e.time_begin, e.time_end};
+    case MotionEffectKind::SpeedLines:
+      return {std::max(e.time_begin, e.time - e.line_length), e.time_end};
+    case MotionEffectKind::Stroboscopic:
+      return {e.time_begin, std::min(e.time_end, e.time - e.strobe_length)};
+  }
+  return {-inf, inf};
+}
+
 double blur_weight(const MotionEffect& e, double time) {
   if (!(time >= e.time_begin && time <= e.time_end) || e.weights.size() < 2) return 0.0;
   const double x = (time - e.time_begin) / (e.time_end - e.time_begin) * double(e.weights.size() - 1);
@@ -110,30 +126,41 @@ TraceFragment time_shifted(TraceFragment f, double magnitude) {
 void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
                      const SurfaceShader& shader, const std::vector<TraceFragment>& fragments,
                      const Vec3& view_direction, std::vector<CoverageFragment>& out) {
-  thread_local std::vector<std::pair<int, std::pair<double, size_t>>> closest;  // component
-  for (int v : e.seed_vertices) {
-    closest.clear();
-    const Vec3& seed = tao.reference_position(v);
-    for (size_t k = 0; k < fragments.size(); ++k) {
-      const TraceFragment& f = fragments[k];
-      if (!f.visible && !e.include_occluded) continue;
-      if (!(f.center.time >= e.time_begin && f.center.time <= e.time_end)) continue;
-      if (!(e.time - f.center.time < e.line_length)) continue;
+  struct Closest {
+    int seed, component;
+    double distance;
+    size_t fragment;
+  };
+  thread_local std::vector<Closest> closest;
+  closest.clear();
+  for (size_t k = 0; k < fragments.size(); ++k) {
+    const TraceFragment& f = fragments[k];
+    if (!f.visible && !e.include_occluded) continue;
+    if (!(f.center.time >= e.time_begin && f.center.time <= e.time_end)) continue;
+    if (!(e.time - f.center.time < e.line_length)) continue;
+    // The fragment's path over the reference surface, padded by the width: seeds outside
+    // this box are too far.
+    const Vec3 lo = glm::min(f.left.reference, f.right.reference) - Vec3(e.line_width);
+    const Vec3 hi = glm::max(f.left.reference, f.right.reference) + Vec3(e.line_width);
+    for (int v : e.seed_vertices) {
+      const Vec3& seed = tao.reference_position(v);
+      if (glm::any(glm::lessThan(seed, lo)) || glm::any(glm::greaterThan(seed, hi))) continue;
       const double d = distance_to_segment(seed, f.left.reference, f.right.reference);
       if (!(d < e.line_width)) continue;
-      auto it = std::find_if(closest.begin(), closest.end(),
-                             [&](const auto& c) { return c.first == f.component; });
-      if (it == closest.end()) closest.push_back({f.component, {d, k}});
-      else if (d < it->second.first) it->second = {d, k};
+      auto it = std::find_if(closest.begin(), closest.end(), [&](const Closest& c) {
+        return c.seed == v && c.component == f.component;
+      });
+      if (it == closest.end()) closest.push_back({v, f.component, d, k});
+      else if (d < it->distance) *it = {v, f.component, d, k};
     }
-    for (const auto& c : closest) {
-      const TraceFragment& f = fragments[c.second.second];
-      const double x = c.second.first / e.line_width;
-      const double age = e.time - f.center.time;
-      const double age_falloff = std::clamp(1.0 - age / e.line_length, 0.0, 1.0);
-      emit(out, shade(shader, f.center, view_direction),
-           e.opacity * (1.0 - x * x) * age_falloff, f.center.depth);
-    }
+  }
+  for (const Closest& c : closest) {
+    const TraceFragment& f = fragments[c.fragment];
+    const double x = c.distance / e.line_width;
+    const double age = e.time - f.center.time;
+    const double age_falloff = std::clamp(1.0 - age / e.line_length, 0.0, 1.0);
+    emit(out, shade(shader, f.center, view_direction),
+         e.opacity * (1.0 - x * x) * age_falloff, f.center.depth);
   }
 }
 
@@ -142,6 +169,10 @@ void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
 void run_motion_effect(const MotionEffect& e, const TimeAggregateObject& tao,
                        const SurfaceShader& shader, const std::vector<TraceFragment>& fragments,
                        const Vec3& view_direction, std::vector<CoverageFragment>& out) {
+  if (e.kind == MotionEffectKind::SpeedLines) {
+    run_speed_lines(e, tao, shader, fragments, view_direction, out);
+    return;
+  }
   for (const TraceFragment& original : fragments) {
     if (!original.visible && !e.include_occluded) continue;
     const TraceFragment f = e.time_shift != 0.0 ? time_shifted(original, e.time_shift) : original;
@@ -188,7 +219,6 @@ void run_motion_effect(const MotionEffect& e, const TimeAggregateObject& tao,
       }
     }
   }
-  if (e.kind == MotionEffectKind::SpeedLines) run_speed_lines(e, tao, shader, fragments, view_direction, out);
 }
 
 }  // namespace impasto

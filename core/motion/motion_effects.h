@@ -8,6 +8,7 @@
 
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace impasto {
@@ -75,6 +76,11 @@ void validate_motion_effect(const MotionEffect& effect, const TimeAggregateObjec
 void run_motion_effect(const MotionEffect& effect, const TimeAggregateObject& tao,
                        const SurfaceShader& shader, const std::vector<TraceFragment>& fragments,
                        const Vec3& view_direction, std::vector<CoverageFragment>& out);
+
+// The times [first, second] whose fragments `effect` may read: the instant of an instant render,
+// the range of a blur, the trail of speed lines, the past of stroboscopic images; everything
+// (-inf, inf) when it shifts time (Algorithm 6 can move any fragment onto the instant).
+std::pair<double, double> effect_time_range(const MotionEffect& effect);
 
 // The weight curve of a motion blur effect at `time` (0 outside its range).
 double blur_weight(const MotionEffect& effect, double time);

@@ -25,6 +25,7 @@ PixelRect checked_window(const Camera& camera, PixelRect window) {
 // The per-thread buffers of one ray.
 struct RayWorkspace {
   std::vector<TaoHit> hits;
+  std::vector<std::vector<TraceSegment>> segments;  // per object
   std::vector<TraceFragment> fragments;
   std::vector<TraceFragment> object_fragments;
   std::vector<CoverageFragment> emitted;
@@ -53,6 +54,25 @@ MotionRenderer::MotionRenderer(const Camera& camera, std::vector<MotionObject> o
   time_step_ = settings.trace_time_step > 0.0 ? settings.trace_time_step
                : std::isfinite(smallest_spacing) ? smallest_spacing
                                                  : 1.0;
+  needed_begin_ = std::numeric_limits<double>::infinity();
+  needed_end_ = -needed_begin_;
+  for (const MotionObject& o : objects_)
+    for (const MotionEffect& e : o.effects) {
+      const auto [begin, end] = effect_time_range(e);
+      needed_begin_ = std::min(needed_begin_, begin);
+      needed_end_ = std::max(needed_end_, end);
+    }
+  for (const MotionObject& o : objects_) {
+    bool occluded = false;
+    for (const MotionEffect& e : o.effects) occluded |= e.include_occluded;
+    include_occluded_.push_back(occluded);
+    const TimeAggregateObject& tao = *o.tao;
+    if (needed_end_ < tao.time_begin() || needed_begin_ > tao.time_end())
+      needed_intervals_.push_back({0, -1});  // nothing of this object is needed
+    else
+      needed_intervals_.push_back({tao.interval_at(std::max(needed_begin_, tao.time_begin())),
+                                   tao.interval_at(std::min(needed_end_, tao.time_end()))});
+  }
   const PixelRect& w = grid_.window();
   color_ = ImageRGBA(w.width, w.height, settings.background);
   depth_ = ImageFloat(w.width, w.height, kEmptyDepth);
@@ -80,21 +100,39 @@ void camera_ray(const Camera& camera, const Vec2& pixel, Vec3& origin, Vec3& dir
   direction = camera.unproject(pixel, 1.0) - origin;
 }
 
+struct NeededTimes {
+  double begin, end;
+  const std::vector<std::pair<int, int>>& intervals;
+  const std::vector<bool>& include_occluded;  // per object: some effect reads hidden fragments
+};
+
 void collect_fragments(const Camera& camera, const std::vector<MotionObject>& objects,
                        const std::vector<std::unique_ptr<TaoIntersector>>& intersectors,
-                       double time_step, const Vec2& pixel, RayWorkspace& w, Vec3& direction) {
+                       double time_step, const NeededTimes& needed, const Vec2& pixel,
+                       RayWorkspace& w, Vec3& direction) {
   Vec3 origin;
   camera_ray(camera, pixel, origin, direction);
   w.fragments.clear();
+  w.segments.resize(objects.size());
   for (size_t k = 0; k < objects.size(); ++k) {
+    w.segments[k].clear();
+    const auto [first_interval, last_interval] = needed.intervals[k];
+    if (first_interval > last_interval) continue;
     w.hits.clear();
-    intersectors[k]->intersect_all(origin, direction, camera.clip_start(), camera.clip_end(), w.hits);
+    intersectors[k]->intersect_all(origin, direction, camera.clip_start(), camera.clip_end(),
+                                   w.hits, first_interval, last_interval);
     if (w.hits.empty()) continue;
-    const std::vector<TraceSegment> segments = build_trace_segments(*objects[k].tao, w.hits);
-    resample_trace_segments(*objects[k].tao, segments, origin, direction, time_step, int(k),
-                            w.fragments);
+    w.segments[k] = build_trace_segments(*objects[k].tao, w.hits);
+    resample_trace_segments(*objects[k].tao, w.segments[k], origin, direction, time_step, int(k),
+                            w.fragments, needed.begin, needed.end, /*evaluate=*/false);
   }
+  if (w.fragments.empty()) return;
   mark_visible_fragments(w.fragments, time_step);
+  // Surface properties only where an effect will read them.
+  for (TraceFragment& f : w.fragments)
+    if (f.visible || needed.include_occluded[size_t(f.object)])
+      evaluate_fragment(*objects[size_t(f.object)].tao, w.segments[size_t(f.object)][size_t(f.segment)],
+                        origin, direction, f);
 }
 }  // namespace
 
@@ -103,7 +141,8 @@ std::vector<TraceFragment> MotionRenderer::trace_fragments(const Vec2& pixel) co
     throw std::logic_error("MotionRenderer::prepare() must run first");
   RayWorkspace w;
   Vec3 direction;
-  collect_fragments(camera_, objects_, intersectors_, time_step_, pixel, w, direction);
+  collect_fragments(camera_, objects_, intersectors_, time_step_,
+                    {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel, w, direction);
   return w.fragments;
 }
 
@@ -118,7 +157,8 @@ CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
     for (int i = 0; i < n; ++i) {
       const Vec2 pixel(x + (i + 0.5) / n, y + (j + 0.5) / n);
       Vec3 direction;
-      collect_fragments(camera_, objects_, intersectors_, time_step_, pixel, w, direction);
+      collect_fragments(camera_, objects_, intersectors_, time_step_,
+                    {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel, w, direction);
       w.emitted.clear();
       if (!w.fragments.empty()) {
         for (size_t k = 0; k < objects_.size(); ++k) {

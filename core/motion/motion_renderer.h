@@ -66,7 +66,9 @@ class MotionRenderer {
   size_t memory_bytes() const;
 
   // Trace fragments (all objects, visibility marked) along the ray through the full-frame
-  // pixel coordinate `pixel` (prepare() must have run). For tests and tools.
+  // pixel coordinate `pixel`, in the time cells the effects read (prepare() must have run);
+  // hidden fragments have surface properties only if an effect of their object reads them.
+  // For tests and tools.
   std::vector<TraceFragment> trace_fragments(const Vec2& pixel) const;
 
  private:
@@ -77,6 +79,11 @@ class MotionRenderer {
   MotionRenderSettings settings_;
   TileGrid grid_;
   double time_step_ = 0.0;
+  // The times any effect reads (visibility needs every object's fragments there), and per
+  // object the sample intervals that cover them.
+  double needed_begin_ = 0.0, needed_end_ = 0.0;
+  std::vector<std::pair<int, int>> needed_intervals_;
+  std::vector<bool> include_occluded_;
   int rays_per_side_ = 1;
   std::vector<std::unique_ptr<TaoIntersector>> intersectors_;
   ImageRGBA color_;

@@ -27,7 +27,9 @@ struct CollectContext {
   RTCIntersectContext context;
   const TimeAggregateObject* tao;
   Vec3 origin, direction;
+  PatchRay patch_ray;
   double t_min, t_max;
+  int first_interval, last_interval;
   std::vector<TaoHit>* hits;
 };
 
@@ -44,6 +46,7 @@ void triangle_filter(const RTCFilterFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const CollectContext*>(args->context);
   const TimeAggregateObject& tao = *c->tao;
   const int sample = int(RTCHitN_geomID(args->hit, args->N, 0));
+  if (sample < c->first_interval || sample > c->last_interval + 1) return;
   const int triangle = int(RTCHitN_primID(args->hit, args->N, 0));
   const auto& t = tao.triangles()[size_t(triangle)];
   const Vec3& p0 = tao.position(sample, t[0]);
@@ -101,9 +104,10 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   const TimeAggregateObject& tao = *c->tao;
   const int edges = tao.edge_count();
   const int interval = int(args->primID) / edges, edge = int(args->primID) % edges;
+  if (interval < c->first_interval || interval > c->last_interval) return;
   PatchHit found[2];
-  const int n = intersect_bilinear_patch(edge_patch(tao, interval, edge), c->origin,
-                                         c->direction, c->t_min, c->t_max, found);
+  const int n = intersect_bilinear_patch(edge_patch(tao, interval, edge), c->patch_ray,
+                                         c->t_min, c->t_max, found);
   const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
   for (int k = 0; k < n; ++k)
     c->hits->push_back({found[k].distance, t0 + found[k].r * (t1 - t0),  // Eq. 5.3
@@ -122,7 +126,7 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
   rtcSetDeviceMemoryMonitorFunction(m.device, count_embree_bytes, &m.embree_bytes);
   m.scene = rtcNewScene(m.device);
   rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_COMPACT | RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_MEDIUM);
+  rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_LOW);
 
   const size_t n_v = size_t(tao.vertex_count());
   m.vertices.resize(size_t(tao.sample_count()) * n_v * 3 + 4);
@@ -175,16 +179,12 @@ size_t TaoIntersector::embree_bytes() const {
 }
 
 void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, double t_min,
-                                   double t_max, std::vector<TaoHit>& hits) const {
+                                   double t_max, std::vector<TaoHit>& hits, int first_interval,
+                                   int last_interval) const {
   const size_t first = hits.size();
-  CollectContext c;
+  CollectContext c{{}, &tao_, origin, direction, PatchRay(origin, direction), t_min, t_max,
+                   first_interval, last_interval, &hits};
   rtcInitIntersectContext(&c.context);
-  c.tao = &tao_;
-  c.origin = origin;
-  c.direction = direction;
-  c.t_min = t_min;
-  c.t_max = t_max;
-  c.hits = &hits;
   RTCRayHit rayhit;
   rayhit.ray.org_x = float(origin.x), rayhit.ray.org_y = float(origin.y),
   rayhit.ray.org_z = float(origin.z);
@@ -202,17 +202,16 @@ void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, do
   rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &c.context, &rayhit);
 
-  // A primitive referenced from several BVH leaves reports the same hit more than once.
-  const auto begin = hits.begin() + long(first);
-  std::sort(begin, hits.end(), [](const TaoHit& x, const TaoHit& y) {
+  // A primitive referenced from several BVH leaves reports the same hit more than once, with
+  // the same distance (the same double computation): adjacent after sorting.
+  std::sort(hits.begin() + long(first), hits.end(), [](const TaoHit& x, const TaoHit& y) {
+    if (x.distance != y.distance) return x.distance < y.distance;
     if (x.on_patch != y.on_patch) return x.on_patch < y.on_patch;
     if (x.step != y.step) return x.step < y.step;
     if (x.primitive != y.primitive) return x.primitive < y.primitive;
-    return x.distance < y.distance;
+    return x.time < y.time;
   });
-  hits.erase(std::unique(begin, hits.end()), hits.end());
-  std::sort(hits.begin() + long(first), hits.end(),
-            [](const TaoHit& x, const TaoHit& y) { return x.distance < y.distance; });
+  hits.erase(std::unique(hits.begin() + long(first), hits.end()), hits.end());
 }
 
 }  // namespace impasto

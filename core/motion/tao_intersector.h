@@ -42,8 +42,12 @@ class TaoIntersector {
   // Appends to `hits` every intersection of origin + distance * direction with the TAO for
   // distance in (t_min, t_max), sorted by distance, each primitive's hit once (Embree may
   // visit a primitive more than once). Thread-safe.
+  // Only the primitives of the sample intervals [first_interval, last_interval] (triangles of
+  // samples first_interval ... last_interval + 1, patches of those intervals) are reported
+  // when a range is given: enough for every TVE of those intervals.
   void intersect_all(const Vec3& origin, const Vec3& direction, double t_min, double t_max,
-                     std::vector<TaoHit>& hits) const;
+                     std::vector<TaoHit>& hits, int first_interval = 0,
+                     int last_interval = 1 << 30) const;
 
   const TimeAggregateObject& tao() const { return tao_; }
   // Bytes Embree allocated for this scene (BVH, its own copies), as counted by the device's

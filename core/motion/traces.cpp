@@ -62,9 +62,11 @@ std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
       }
     }
   }
-  // Hits are sorted by distance, so a stable sort by TVE keeps each TVE's hits in ray order.
-  std::stable_sort(entries.begin(), entries.end(),
-                   [](const TveEntry& a, const TveEntry& b) { return a.tve < b.tve; });
+  // Hits are sorted by distance, so sorting by (TVE, hit index) keeps each TVE's hits in ray
+  // order.
+  std::sort(entries.begin(), entries.end(), [](const TveEntry& a, const TveEntry& b) {
+    return a.tve != b.tve ? a.tve < b.tve : a.hit < b.hit;
+  });
 
   thread_local std::vector<int> parent;
   parent.resize(hits.size());
@@ -186,31 +188,64 @@ TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& 
   return p;
 }
 
+namespace {
+// Time and depth only: what visibility needs.
+TracePoint time_and_depth(const TraceSegment& s, double time) {
+  TracePoint p;
+  const double span = s.time1 - s.time0;
+  const double x = span > 0.0 ? std::clamp((time - s.time0) / span, 0.0, 1.0) : 0.5;
+  p.time = span > 0.0 ? time : s.time0;
+  p.depth = s.depth0 + x * (s.depth1 - s.depth0);
+  return p;
+}
+}  // namespace
+
+void evaluate_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
+                       const Vec3& origin, const Vec3& direction, TraceFragment& f) {
+  const double center_time = f.center.time;
+  f.left = evaluate_segment(tao, segment, f.left.time, origin, direction);
+  f.right = evaluate_segment(tao, segment, f.right.time, origin, direction);
+  f.center = interpolate(f, center_time);
+}
+
 void resample_trace_segments(const TimeAggregateObject& tao,
                              const std::vector<TraceSegment>& segments, const Vec3& origin,
                              const Vec3& direction, double time_step, int object,
-                             std::vector<TraceFragment>& fragments) {
-  for (const TraceSegment& s : segments) {
+                             std::vector<TraceFragment>& fragments, double needed_begin,
+                             double needed_end, bool evaluate) {
+  const double first_needed = std::floor(std::max(needed_begin, -1e300) / time_step);
+  const double last_needed = std::floor(std::min(needed_end, 1e300) / time_step);
+  for (size_t index = 0; index < segments.size(); ++index) {
+    const TraceSegment& s = segments[index];
+    const double first_cell = std::max(std::floor(s.time0 / time_step), first_needed);
+    const double last_cell = std::min(std::floor(s.time1 / time_step), last_needed);
+    if (first_cell > last_cell) continue;
     TraceFragment f;
     f.object = object;
     f.component = s.component;
     f.triangle = s.triangle;
-    double begin = s.time0;
-    const double last_cut = std::floor(s.time1 / time_step);
-    double cell = std::floor(s.time0 / time_step) + 1.0;
-    TracePoint left = evaluate_segment(tao, s, begin, origin, direction);
-    for (;;) {
-      const double cut = cell * time_step;
-      const bool final_piece = cell > last_cut || !(cut < s.time1);
-      const double end = final_piece ? s.time1 : cut;
+    f.segment = int(index);
+    const auto point = [&](double time) {
+      return evaluate ? evaluate_segment(tao, s, time, origin, direction) : time_and_depth(s, time);
+    };
+    if (s.time1 == s.time0) {
+      f.left = f.right = f.center = point(s.time0);
+      fragments.push_back(f);
+      continue;
+    }
+    // Cell k covers [k dt, (k+1) dt); each cut is computed once, so neighbours share it.
+    double begin = std::max(s.time0, first_cell * time_step);
+    TracePoint left = point(begin);
+    for (double cell = first_cell; cell <= last_cell; cell += 1.0) {
+      const double end = std::min(s.time1, (cell + 1.0) * time_step);
       f.left = left;
-      f.right = evaluate_segment(tao, s, end, origin, direction);
-      f.center = evaluate_segment(tao, s, 0.5 * (begin + end), origin, direction);
-      if (end > begin || s.time1 == s.time0) fragments.push_back(f);
-      if (final_piece) break;
+      f.right = point(end);
+      if (end > begin) {
+        f.center = evaluate ? interpolate(f, 0.5 * (begin + end)) : time_and_depth(s, 0.5 * (begin + end));
+        fragments.push_back(f);
+      }
       left = f.right;
       begin = end;
-      cell += 1.0;
     }
   }
 }

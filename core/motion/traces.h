@@ -6,6 +6,7 @@
 #include "motion/tao_intersector.h"
 #include "motion/time_aggregate_object.h"
 
+#include <limits>
 #include <vector>
 
 namespace impasto {
@@ -52,6 +53,7 @@ struct TraceFragment {
   int object = 0;     // index of the object (TAO) in the scene
   int component = 0;  // trace component within the object
   int triangle = 0;
+  int segment = 0;      // index of its segment in the list given to resample_trace_segments
   bool visible = true;  // nearest surface of all objects along the ray at center.time
 };
 
@@ -65,10 +67,22 @@ TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& 
 
 // §5.3.4: cuts every segment at the multiples of `time_step` (> 0) and appends one fragment
 // per piece to `fragments`, tagged with `object`. A segment of zero duration gives one fragment.
+// Only the cells [k dt, (k+1) dt) that overlap [needed_begin, needed_end] are produced (the
+// times some effect of the scene reads). With evaluate = false only the times and depths of
+// the fragments' points are set (enough for mark_visible_fragments); evaluate_fragment fills
+// in the rest for the fragments an effect will read.
 void resample_trace_segments(const TimeAggregateObject& tao,
                              const std::vector<TraceSegment>& segments, const Vec3& origin,
                              const Vec3& direction, double time_step, int object,
-                             std::vector<TraceFragment>& fragments);
+                             std::vector<TraceFragment>& fragments,
+                             double needed_begin = -std::numeric_limits<double>::infinity(),
+                             double needed_end = std::numeric_limits<double>::infinity(),
+                             bool evaluate = true);
+
+// Fills in the surface properties of a fragment made with evaluate = false; `segment` is the
+// fragment's segment (segments[fragment.segment]).
+void evaluate_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
+                       const Vec3& origin, const Vec3& direction, TraceFragment& fragment);
 
 // Sets `visible` on the fragments of one ray (all objects): a fragment is occluded when another
 // fragment of the same time cell covers its center time at a smaller depth.

@@ -1,0 +1,204 @@
+// scripts/bench motion: stylized motion frames of thesis Table 5.1's scale (ball 1200 triangles
+// and 160 samples, rod 80 triangles and 100 samples, a 37k-triangle mesh and 60 samples; all
+// 1280x720), and the memory of their TAOs including Embree's BVH.
+// Prints "name: value" lines; timings are wall-clock seconds of one frame each.
+#include "median_seconds.h"
+#include "motion/adaptive_sampling.h"
+#include "motion/motion_renderer.h"
+#include "../core/motion/motion_test_meshes.h"
+
+#include <sys/resource.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <memory>
+
+using namespace impasto;
+using impasto::bench::median_seconds;
+
+namespace {
+
+const double kPi = 3.14159265358979323846;
+
+Camera camera_looking_down_z(double distance, int width, int height) {
+  BlenderCameraParams p;
+  p.world_from_camera = Mat4(1.0);
+  p.world_from_camera[3] = Vec4(0, 0, distance, 1);
+  p.resolution_x = width;
+  p.resolution_y = height;
+  p.clip_start = 0.1;
+  p.clip_end = 1000.0;
+  return Camera::from_blender(p);
+}
+
+// A closed cylinder along z from 0 to `length`: 2 * segments * (stacks + 1) triangles.
+test::MeshData cylinder(int segments, int stacks, double radius, double length) {
+  test::MeshData m;
+  for (int k = 0; k <= stacks; ++k)
+    for (int s = 0; s < segments; ++s) {
+      const double a = 2 * kPi * s / segments;
+      m.vertices.push_back({radius * std::cos(a), radius * std::sin(a), length * k / stacks});
+      m.uvs.push_back({double(s) / segments, double(k) / stacks});
+    }
+  const int bottom = int(m.vertices.size()), top = bottom + 1;
+  m.vertices.push_back({0, 0, 0});
+  m.vertices.push_back({0, 0, length});
+  m.uvs.push_back({0.5, 0.0});
+  m.uvs.push_back({0.5, 1.0});
+  const auto at = [&](int k, int s) { return k * segments + (s % segments); };
+  for (int k = 0; k < stacks; ++k)
+    for (int s = 0; s < segments; ++s) {
+      m.triangles.push_back({at(k, s), at(k, s + 1), at(k + 1, s + 1)});
+      m.triangles.push_back({at(k, s), at(k + 1, s + 1), at(k + 1, s)});
+    }
+  for (int s = 0; s < segments; ++s) {
+    m.triangles.push_back({bottom, at(0, s + 1), at(0, s)});
+    m.triangles.push_back({top, at(stacks, s), at(stacks, s + 1)});
+  }
+  return m;
+}
+
+SurfaceShader shader(const Vec3& color) {
+  SurfaceShader s;
+  s.base_color = color;
+  s.ambient = Vec3(0.15);
+  s.lights.push_back({true, glm::normalize(Vec3(0.4, 0.6, 1.0)), Vec3(0.9)});
+  return s;
+}
+
+struct Scene {
+  Camera camera;
+  MotionObject object;
+  MotionRenderSettings settings;
+};
+
+double cpu_seconds() {
+  rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+// Wall-clock seconds of one frame (TAO scene build included); `cpu` gets the process CPU
+// seconds it took (the machine is shared: wall time alone depends on the other load).
+double render_seconds(const Scene& scene, double& mib, double& cpu) {
+  std::unique_ptr<MotionRenderer> renderer;
+  const double cpu_start = cpu_seconds();
+  const double seconds = median_seconds(1, [&] {
+    renderer = std::make_unique<MotionRenderer>(scene.camera, std::vector<MotionObject>{scene.object},
+                                                scene.settings);
+    renderer->render();
+  });
+  cpu = cpu_seconds() - cpu_start;
+  mib = double(renderer->memory_bytes()) / double(1 << 20);
+  return seconds;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int width = 1280, height = 720;
+  // Ball: 1200 triangles translating across the frame and spinning, speed lines from 24 seed
+  // vertices plus an instant render at the current time.
+  Scene ball{camera_looking_down_z(15.0, width, height), {}, {}};
+  {
+    const test::MeshData mesh = test::uv_sphere(21, 30, 1.0);
+    ball.object.tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 160),
+                                          [](const Vec3& p, double t) {
+                                            return test::rotate_z(test::rotate_y(p, 6.0 * t), 2.0 * t) +
+                                                   Vec3(-4.0 + 8.0 * t, 0.6 * std::sin(3.0 * t), 0.0);
+                                          });
+    ball.object.shader = shader({0.9, 0.4, 0.2});
+    MotionEffect lines;
+    lines.kind = MotionEffectKind::SpeedLines;
+    lines.time = 0.8;
+    lines.time_end = 0.8;
+    for (int k = 0; k < 24; ++k) lines.seed_vertices.push_back(1 + (k * 37) % (int(mesh.vertices.size()) - 2));
+    lines.line_width = 0.05;
+    lines.line_length = 0.6;
+    MotionEffect instant;
+    instant.time = 0.8;
+    ball.object.effects = {instant, lines};
+  }
+  // Rod: 80 triangles spinning about an axis near its lower end, blur plus a crisp instant.
+  Scene rod{camera_looking_down_z(10.0, width, height), {}, {}};
+  {
+    const test::MeshData mesh = cylinder(8, 4, 0.15, 3.0);
+    rod.object.tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 100),
+                                         [](const Vec3& p, double t) {
+                                           // Lie along x, lower end near the origin, spin about z.
+                                           const Vec3 along_x(p.z - 0.3, p.y, p.x);
+                                           return test::rotate_z(along_x, 2.5 * kPi * t * t);
+                                         });
+    rod.object.shader = shader({0.3, 0.5, 0.9});
+    MotionEffect blur;
+    blur.kind = MotionEffectKind::MotionBlur;
+    blur.time_begin = 0.5;
+    blur.time_end = 1.0;
+    blur.weights = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};  // slightly ramped (Fig. 5.9 a)
+    MotionEffect instant;
+    instant.time = 1.0;
+    rod.object.effects = {instant, blur};
+  }
+  // 37k triangles: a wobbling sphere moving diagonally, blur plus instant render.
+  int mesh_width = width, mesh_height = height;
+  // Arguments: "--quick" renders the 37k mesh at 640x360; names (ball, rod, mesh37k) pick scenes.
+  bool quick = false, run_ball = true, run_rod = true, run_mesh = true;
+  if (argc > 1) run_ball = run_rod = run_mesh = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    quick |= a == "--quick";
+    run_ball |= a == "ball";
+    run_rod |= a == "rod";
+    run_mesh |= a == "mesh37k";
+  }
+  if (quick && !run_ball && !run_rod && !run_mesh) run_ball = run_rod = run_mesh = true;
+  if (quick) mesh_width = 640, mesh_height = 360;
+  Scene mesh37k{camera_looking_down_z(15.0, mesh_width, mesh_height), {}, {}};
+  {
+    const test::MeshData mesh = test::uv_sphere(97, 192, 1.5);
+    mesh37k.object.tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 60),
+                                             [](const Vec3& p, double t) {
+                                               const double wobble = 1.0 + 0.08 * std::sin(5.0 * p.z + 8.0 * t);
+                                               return test::rotate_z(p * wobble, 1.5 * t) +
+                                                      Vec3(-3.0 + 6.0 * t, -1.0 + 2.0 * t, 0.0);
+                                             });
+    mesh37k.object.shader = shader({0.7, 0.7, 0.6});
+    MotionEffect blur;
+    blur.kind = MotionEffectKind::MotionBlur;
+    blur.time_begin = 0.0;
+    blur.time_end = 1.0;
+    blur.weights = {1.0, 1.0};
+    MotionEffect instant;
+    instant.time = 1.0;
+    mesh37k.object.effects = {instant, blur};
+  }
+  double ball_mib = 0, rod_mib = 0, mesh_mib = 0, cpu = 0;
+  if (run_ball) {
+  const double ball_s = render_seconds(ball, ball_mib, cpu);
+  std::printf("ball_triangles: %d\n", ball.object.tao->triangle_count());
+  std::printf("ball_samples: %d\n", ball.object.tao->sample_count());
+  std::printf("ball_s: %.3f\n", ball_s);
+  std::printf("ball_cpu_s: %.3f\n", cpu);
+  std::printf("ball_tao_mib: %.2f\n", ball_mib);
+  std::fflush(stdout);
+  }
+  if (run_rod) {
+  const double rod_s = render_seconds(rod, rod_mib, cpu);
+  std::printf("rod_triangles: %d\n", rod.object.tao->triangle_count());
+  std::printf("rod_s: %.3f\n", rod_s);
+  std::printf("rod_cpu_s: %.3f\n", cpu);
+  std::printf("rod_tao_mib: %.2f\n", rod_mib);
+  std::fflush(stdout);
+  }
+  if (run_mesh) {
+  const double mesh_s = render_seconds(mesh37k, mesh_mib, cpu);
+  std::printf("mesh37k_triangles: %d\n", mesh37k.object.tao->triangle_count());
+  std::printf("mesh37k_resolution: %dx%d\n", mesh_width, mesh_height);
+  std::printf("mesh37k_s: %.3f\n", mesh_s);
+  std::printf("mesh37k_cpu_s: %.3f\n", cpu);
+  std::printf("mesh37k_tao_mib: %.2f\n", mesh_mib);
+  }
+  return 0;
+}
