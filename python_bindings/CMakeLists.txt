@@ -4,6 +4,7 @@ pybind11_add_module(_impasto
   base_bindings.cpp
   stroke_bindings.cpp
   render_bindings.cpp
+  motion_bindings.cpp
 )
 target_link_libraries(_impasto PRIVATE impasto_core)
 target_include_directories(_impasto PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -7,6 +7,7 @@ namespace impasto::bindings {
 void bind_base(py::module_& m);
 void bind_stroke(py::module_& m);
 void bind_render(py::module_& m);
+void bind_motion(py::module_& m);
 }  // namespace impasto::bindings
 
 PYBIND11_MODULE(_impasto, m) {
@@ -15,4 +16,5 @@ PYBIND11_MODULE(_impasto, m) {
   impasto::bindings::bind_base(m);
   impasto::bindings::bind_stroke(m);
   impasto::bindings::bind_render(m);
+  impasto::bindings::bind_motion(m);
 }
