@@ -124,7 +124,7 @@ TraceFragment time_shifted(TraceFragment f, double magnitude) {
 // several fragments; each seed emits once per trace component, from the fragment that passes
 // it closest, so that the coverage does not depend on the resampling step.
 void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
-                     const SurfaceShader& shader, const std::vector<TraceFragment>& fragments,
+                     const SurfaceShader& shader, FragmentSpan fragments,
                      const Vec3& view_direction, std::vector<CoverageFragment>& out) {
   struct Closest {
     int seed, component;
@@ -134,7 +134,7 @@ void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
   thread_local std::vector<Closest> closest;
   closest.clear();
   for (size_t k = 0; k < fragments.size(); ++k) {
-    const TraceFragment& f = fragments[k];
+    const TraceFragment& f = fragments.first[k];
     if (!f.visible && !e.include_occluded) continue;
     if (!(f.center.time >= e.time_begin && f.center.time <= e.time_end)) continue;
     if (!(e.time - f.center.time < e.line_length)) continue;
@@ -155,7 +155,7 @@ void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
     }
   }
   for (const Closest& c : closest) {
-    const TraceFragment& f = fragments[c.fragment];
+    const TraceFragment& f = fragments.first[c.fragment];
     const double x = c.distance / e.line_width;
     const double age = e.time - f.center.time;
     const double age_falloff = std::clamp(1.0 - age / e.line_length, 0.0, 1.0);
@@ -167,7 +167,7 @@ void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
 }  // namespace
 
 void run_motion_effect(const MotionEffect& e, const TimeAggregateObject& tao,
-                       const SurfaceShader& shader, const std::vector<TraceFragment>& fragments,
+                       const SurfaceShader& shader, FragmentSpan fragments,
                        const Vec3& view_direction, std::vector<CoverageFragment>& out) {
   if (e.kind == MotionEffectKind::SpeedLines) {
     run_speed_lines(e, tao, shader, fragments, view_direction, out);
@@ -175,7 +175,9 @@ void run_motion_effect(const MotionEffect& e, const TimeAggregateObject& tao,
   }
   for (const TraceFragment& original : fragments) {
     if (!original.visible && !e.include_occluded) continue;
-    const TraceFragment f = e.time_shift != 0.0 ? time_shifted(original, e.time_shift) : original;
+    TraceFragment shifted;
+    if (e.time_shift != 0.0) shifted = time_shifted(original, e.time_shift);
+    const TraceFragment& f = e.time_shift != 0.0 ? shifted : original;
     switch (e.kind) {
       case MotionEffectKind::InstantRender: {
         // Algorithm 3; the TAO's last instant belongs to the fragment that ends there.

@@ -74,7 +74,7 @@ void validate_motion_effect(const MotionEffect& effect, const TimeAggregateObjec
 // Runs `effect` on `fragments` (one object, one ray) and appends what it emits to `out`.
 // view_direction: the ray direction (eye to scene), for shading.
 void run_motion_effect(const MotionEffect& effect, const TimeAggregateObject& tao,
-                       const SurfaceShader& shader, const std::vector<TraceFragment>& fragments,
+                       const SurfaceShader& shader, FragmentSpan fragments,
                        const Vec3& view_direction, std::vector<CoverageFragment>& out);
 
 // The times [first, second] whose fragments `effect` may read: the instant of an instant render,

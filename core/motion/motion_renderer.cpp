@@ -27,7 +27,6 @@ struct RayWorkspace {
   std::vector<TaoHit> hits;
   std::vector<std::vector<TraceSegment>> segments;  // per object
   std::vector<TraceFragment> fragments;
-  std::vector<TraceFragment> object_fragments;
   std::vector<CoverageFragment> emitted;
 };
 }  // namespace
@@ -161,14 +160,17 @@ CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
                     {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel, w, direction);
       w.emitted.clear();
       if (!w.fragments.empty()) {
-        for (size_t k = 0; k < objects_.size(); ++k) {
-          w.object_fragments.clear();
-          for (const TraceFragment& f : w.fragments)
-            if (f.object == int(k)) w.object_fragments.push_back(f);
-          if (w.object_fragments.empty()) continue;
-          for (const MotionEffect& e : objects_[k].effects)
-            run_motion_effect(e, *objects_[k].tao, objects_[k].shader, w.object_fragments,
-                              direction, w.emitted);
+        // Fragments come grouped by object, in object order.
+        const TraceFragment* run = w.fragments.data();
+        const TraceFragment* const all_end = run + w.fragments.size();
+        while (run != all_end) {
+          const TraceFragment* run_end = run;
+          while (run_end != all_end && run_end->object == run->object) ++run_end;
+          const MotionObject& object = objects_[size_t(run->object)];
+          for (const MotionEffect& e : object.effects)
+            run_motion_effect(e, *object.tao, object.shader, FragmentSpan(run, run_end), direction,
+                              w.emitted);
+          run = run_end;
         }
       }
       const CoveragePixel p = composite_coverage(w.emitted, kEmptyDepth);

@@ -57,6 +57,19 @@ struct TraceFragment {
   bool visible = true;  // nearest surface of all objects along the ray at center.time
 };
 
+// A run of fragments (one object's, in a ray's list), without copying them.
+struct FragmentSpan {
+  const TraceFragment* first = nullptr;
+  const TraceFragment* last = nullptr;  // one past the end
+  const TraceFragment* begin() const { return first; }
+  const TraceFragment* end() const { return last; }
+  size_t size() const { return size_t(last - first); }
+  FragmentSpan() = default;
+  FragmentSpan(const TraceFragment* b, const TraceFragment* e) : first(b), last(e) {}
+  FragmentSpan(const std::vector<TraceFragment>& all)  // NOLINT: implicit on purpose
+      : first(all.data()), last(all.data() + all.size()) {}
+};
+
 // Linear interpolation of a fragment's end points at `time` (clamped to the fragment); the
 // normal is renormalised. The thesis's INTERPOLATE.
 TracePoint interpolate(const TraceFragment& fragment, double time);
