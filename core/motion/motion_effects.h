@@ -39,12 +39,15 @@ struct MotionEffect {
   // time" of the frame.
   double time = 0.0;
   // Algorithm 6 (time shift), applied to the fragments before the program runs: every time of
-  // a fragment moves by -|motion| * time_shift (each end point by its own motion vector), so a negative magnitude shows
-  // fast parts where they were earlier: they lag behind (Fig. 5.9 b). Units: time per speed.
+  // a fragment moves by -|motion| * time_shift (each end point by its own motion vector), so a
+  // negative magnitude shows fast parts where they were earlier: they lag behind (Fig. 5.9 b).
+  // Units: time per speed. Speed lines ignore it.
   double time_shift = 0.0;
   // Motion blur: w(t) sampled at `weights.size()` (>= 2) evenly spaced times over the finite
   // range [time_begin, time_end], linear in between, 0 outside. Not normalised: a flat curve of
-  // height 1 / (time_end - time_begin) is a box-filter shutter.
+  // height 1 / (time_end - time_begin) is a box-filter shutter. Algorithm 4 with coverage =
+  // the integral of w over the fragment clipped to the range (delta_t * w(center) of the text
+  // for a flat curve, exact for any piecewise-linear one), colour SHADE at the clipped center.
   std::vector<double> weights;
   // Speed lines (Algorithm 5): seed vertices, the distance below which a seed's trail covers
   // the pixel (reference-configuration units) and the trail's duration (time units). A
@@ -72,6 +75,8 @@ struct MotionEffect {
 void validate_motion_effect(const MotionEffect& effect, const TimeAggregateObject& tao);
 
 // Runs `effect` on `fragments` (one object, one ray) and appends what it emits to `out`.
+// Instant render (Algorithm 3): the fragment with left.time <= time < right.time (or ending at
+// the TAO's last time) emits SHADE(INTERPOLATE(time)) with coverage 1 (times opacity).
 // view_direction: the ray direction (eye to scene), for shading.
 void run_motion_effect(const MotionEffect& effect, const TimeAggregateObject& tao,
                        const SurfaceShader& shader, FragmentSpan fragments,
