@@ -150,6 +150,63 @@ TEST(MotionRenderer, InstantRenderAtASampleTimeEqualsTheStaticRender) {
   EXPECT_EQ(mismatches, 0);
 }
 
+TEST(MotionRenderer, InstantRenderBetweenSamplesCoversTheInterpolatedMeshWithoutHoles) {
+  // Between samples the TAO's vertices move linearly; the instant render must cover exactly the
+  // pixels the linearly interpolated mesh covers, except right at its silhouette.
+  const Camera camera = test::camera_at({0, 0, 6}, 96, 72);
+  const test::MeshData ball = test::uv_sphere(12, 18, 0.9);
+  const std::vector<double> times = uniform_sample_times(0.0, 1.0, 31);
+  MotionObject object;
+  object.tao = test::sample_motion(ball, times, [](const Vec3& p, double t) {
+    return test::rotate_y(test::rotate_z(p, 3.0 * t), 2.0 * t) + Vec3(-1.5 + 3.0 * t, 0.0, 0.5 * t);
+  });
+  const double t = 0.4371;
+  MotionEffect instant;
+  instant.time = t;
+  object.effects = {instant};
+  MotionRenderer renderer(camera, {object}, {});
+  renderer.render();
+  const TimeAggregateObject& tao = *object.tao;
+  const int i = tao.interval_at(t);
+  const double r = (t - times[size_t(i)]) / (times[size_t(i) + 1] - times[size_t(i)]);
+  std::vector<Vec3> mesh;
+  for (int j = 0; j < tao.vertex_count(); ++j)
+    mesh.push_back((1 - r) * tao.position(i, j) + r * tao.position(i + 1, j));
+  Image<int> covered(camera.width(), camera.height(), 0);
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec3 o = camera.unproject({x + 0.5, y + 0.5}, 0.0);
+      const Vec3 d = camera.unproject({x + 0.5, y + 0.5}, 1.0) - o;
+      for (const auto& f : tao.triangles()) {
+        const Vec3 e1 = mesh[size_t(f[1])] - mesh[size_t(f[0])], e2 = mesh[size_t(f[2])] - mesh[size_t(f[0])];
+        const Vec3 pv = glm::cross(d, e2);
+        const double det = glm::dot(e1, pv);
+        if (det == 0.0) continue;
+        const Vec3 tv = o - mesh[size_t(f[0])], qv = glm::cross(tv, e1);
+        const double u = glm::dot(tv, pv) / det, v = glm::dot(d, qv) / det;
+        if (u >= 0 && v >= 0 && u + v <= 1 && glm::dot(e2, qv) / det > 0) covered.at(x, y) = 1;
+      }
+    }
+  int inside = 0, holes = 0, extra = 0;
+  for (int y = 1; y + 1 < camera.height(); ++y)
+    for (int x = 1; x + 1 < camera.width(); ++x) {
+      const int c = covered.at(x, y);
+      if (covered.at(x - 1, y) != c || covered.at(x + 1, y) != c || covered.at(x, y - 1) != c ||
+          covered.at(x, y + 1) != c)
+        continue;  // silhouette
+      const float alpha = renderer.combined().at(x, y).a;
+      if (c) {
+        ++inside;
+        holes += alpha < 1.0f;
+      } else {
+        extra += alpha > 0.0f;
+      }
+    }
+  EXPECT_GT(inside, 500);
+  EXPECT_EQ(holes, 0);
+  EXPECT_EQ(extra, 0);
+}
+
 TEST(MotionRenderer, StroboscopicImagesAreInstantRendersAtTheStrobeTimes) {
   const Camera camera = test::camera_at({0, 0, 5}, 48, 36);
   MotionObject square;
