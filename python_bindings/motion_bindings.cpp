@@ -208,6 +208,23 @@ void bind_motion(py::module_& m) {
           py::arg("progress") = py::none(), py::arg("progress_interval_s") = 0.1,
           "Every tile; progress(tiles_done, tile_count) -> bool on this thread, False cancels. "
           "Returns False if cancelled.")
+      .def(
+          "coverage_fragments",
+          [](const MotionRenderer& r, double x, double y) {
+            std::vector<CoverageFragment> f;
+            {
+              py::gil_scoped_release release;
+              f = r.coverage_fragments(Vec2(x, y));
+            }
+            Array<double> out({f.size(), size_t(5)});
+            double* o = out.mutable_data();
+            for (const CoverageFragment& c : f)
+              *o++ = c.color.r, *o++ = c.color.g, *o++ = c.color.b, *o++ = c.coverage, *o++ = c.depth;
+            return out;
+          },
+          py::arg("x"), py::arg("y"),
+          "(n, 5) rows (r, g, b, coverage, depth) emitted along the ray through full-frame pixel "
+          "coordinate (x, y), before compositing; prepare() first.")
       .def("combined", [](const MotionRenderer& r) { return image_array(r.combined()); },
            "(h, w, 4) premultiplied RGBA, row 0 at the bottom; alpha = accumulated coverage.")
       .def(

@@ -145,6 +145,36 @@ std::vector<TraceFragment> MotionRenderer::trace_fragments(const Vec2& pixel) co
   return w.fragments;
 }
 
+namespace {
+// Runs every object's effect stack on the ray's fragments (grouped by object, in object order).
+void run_effects(const std::vector<MotionObject>& objects, const std::vector<TraceFragment>& fragments,
+                 const Vec3& direction, std::vector<CoverageFragment>& emitted) {
+  const TraceFragment* run = fragments.data();
+  const TraceFragment* const all_end = run + fragments.size();
+  while (run != all_end) {
+    const TraceFragment* run_end = run;
+    while (run_end != all_end && run_end->object == run->object) ++run_end;
+    const MotionObject& object = objects[size_t(run->object)];
+    for (const MotionEffect& e : object.effects)
+      run_motion_effect(e, *object.tao, object.shader, FragmentSpan(run, run_end), direction,
+                        emitted);
+    run = run_end;
+  }
+}
+}  // namespace
+
+std::vector<CoverageFragment> MotionRenderer::coverage_fragments(const Vec2& pixel) const {
+  if (intersectors_.size() != objects_.size())
+    throw std::logic_error("MotionRenderer::prepare() must run first");
+  RayWorkspace w;
+  Vec3 direction;
+  collect_fragments(camera_, objects_, intersectors_, time_step_,
+                    {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel, w,
+                    direction);
+  run_effects(objects_, w.fragments, direction, w.emitted);
+  return w.emitted;
+}
+
 CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
   if (intersectors_.size() != objects_.size())
     throw std::logic_error("MotionRenderer::prepare() must run first");
@@ -157,22 +187,10 @@ CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
       const Vec2 pixel(x + (i + 0.5) / n, y + (j + 0.5) / n);
       Vec3 direction;
       collect_fragments(camera_, objects_, intersectors_, time_step_,
-                    {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel, w, direction);
+                        {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel,
+                        w, direction);
       w.emitted.clear();
-      if (!w.fragments.empty()) {
-        // Fragments come grouped by object, in object order.
-        const TraceFragment* run = w.fragments.data();
-        const TraceFragment* const all_end = run + w.fragments.size();
-        while (run != all_end) {
-          const TraceFragment* run_end = run;
-          while (run_end != all_end && run_end->object == run->object) ++run_end;
-          const MotionObject& object = objects_[size_t(run->object)];
-          for (const MotionEffect& e : object.effects)
-            run_motion_effect(e, *object.tao, object.shader, FragmentSpan(run, run_end), direction,
-                              w.emitted);
-          run = run_end;
-        }
-      }
+      run_effects(objects_, w.fragments, direction, w.emitted);
       const CoveragePixel p = composite_coverage(w.emitted, kEmptyDepth);
       sum += Vec4(p.rgba);
       depth = std::min(depth, p.depth);

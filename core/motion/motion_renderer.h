@@ -57,6 +57,11 @@ class MotionRenderer {
   // render() writes there. Thread-safe.
   CoveragePixel render_pixel(int x, int y) const;
 
+  // The coverage fragments every effect emits along the ray through the full-frame pixel
+  // coordinate `pixel`, before compositing (for a renderer that merges them with other kinds of
+  // fragment, front to back). prepare() must have run. Thread-safe.
+  std::vector<CoverageFragment> coverage_fragments(const Vec2& pixel) const;
+
   const ImageRGBA& combined() const { return color_; }  // window-sized, premultiplied
   const ImageFloat& depth() const { return depth_; }    // window-sized, 1e10 where empty
   const PixelRect& window() const { return grid_.window(); }

@@ -61,6 +61,8 @@ def test_motion_blur_coverage_is_the_fraction_of_time_covered():
         t1 = np.clip((px[0] + 2.5) / 4, 0, 1)
         assert abs(rgba[row, x, 3] - (t1 - t0)) < 1e-3
     assert np.all(rgba[..., 3] <= 1.0 + 1e-6)
+    fragments = renderer.coverage_fragments(20.5, 15.5)
+    assert fragments.shape[1] == 5 and fragments[:, 3].sum() == pytest.approx(rgba[15, 20, 3], abs=1e-5)
     assert np.all(depth[rgba[..., 3] > 0] == pytest.approx(5.0, abs=1e-5))
 
 

@@ -66,6 +66,12 @@ TEST(MotionRenderer, BoxMotionBlurCoverageIsTheFractionOfTimeCovered) {
       covered += p.a > 0.0f;
     }
   EXPECT_GT(covered, 100);
+  // The uncomposited fragments of one pixel add up to what the frame shows there.
+  const std::vector<CoverageFragment> fragments = renderer.coverage_fragments({20.5, 18.5});
+  double sum = 0.0;
+  for (const CoverageFragment& f : fragments) sum += f.coverage;
+  EXPECT_GT(fragments.size(), 10u);
+  EXPECT_NEAR(sum, renderer.combined().at(20, 18).a, 1e-5);
 }
 
 TEST(MotionRenderer, BlurWeightsShapeTheCoverage) {
