@@ -7,6 +7,7 @@ pybind11_add_module(_impasto
   embedding_bindings.cpp
   animation_bindings.cpp
   canvas_bindings.cpp
+  motion_bindings.cpp
 )
 target_link_libraries(_impasto PRIVATE impasto_core)
 target_include_directories(_impasto PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -10,6 +10,7 @@ void bind_render(py::module_& m);
 void bind_canvas(py::module_& m);     // binds CanvasField, so before bind_embedding
 void bind_embedding(py::module_& m);
 void bind_animation(py::module_& m);
+void bind_motion(py::module_& m);
 }  // namespace impasto::bindings
 
 PYBIND11_MODULE(_impasto, m) {
@@ -21,4 +22,5 @@ PYBIND11_MODULE(_impasto, m) {
   impasto::bindings::bind_canvas(m);
   impasto::bindings::bind_embedding(m);
   impasto::bindings::bind_animation(m);
+  impasto::bindings::bind_motion(m);
 }
