@@ -28,10 +28,16 @@ class CanvasField {
   virtual double lipschitz_bound() const = 0;
 
   double value(const Vec3& x) const { return sample(x).value; }
+
+  // A radius around x that the level set f = level cannot enter, given value = f(x): by
+  // default |value - level| / lipschitz_bound(). Fields that know more about where they are
+  // steep (the sculpted canvas, §3.4.1) return a larger radius where they can. Thread-safe.
+  virtual double level_set_clearance(const Vec3& x, double value, double level) const;
 };
 
 // Sphere tracing (Hart 1996) along the ray origin + t * direction for the first t in
-// [t_min, t_max] where f reaches `level`: steps of |f - level| / L from t_min until
+// [t_min, t_max] where f reaches `level`: steps of field.level_set_clearance (by default
+// |f - level| / L) from t_min until
 // |f - level| <= tolerance (scene units). `direction` must have unit length. Returns nothing
 // when the ray leaves [t_min, t_max] or max_steps run out without reaching the level set
 // (the point is then off the level set's silhouette).

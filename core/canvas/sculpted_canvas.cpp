@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -126,6 +127,30 @@ double SculptedCanvas::lipschitz_bound() const {
   double bound = 1.0;
   for (const Stroke& stroke : strokes_) bound += stroke.lipschitz;
   return bound;
+}
+
+double SculptedCanvas::level_set_clearance(const Vec3& x, double value, double level) const {
+  const double global = std::abs(value - level) / lipschitz_bound();
+  // Distance to the nearest region of influence, from below: the distance to its stroke's
+  // box (which holds the region), or the polyline distance minus R once inside the box.
+  double gap = std::numeric_limits<double>::infinity();
+  for (const Stroke& stroke : strokes_) {
+    const Vec3 outside_box = glm::max(glm::max(stroke.lower - x, x - stroke.upper), Vec3(0.0));
+    double to_region = glm::length(outside_box);
+    if (to_region == 0.0) {
+      double r2 = glm::dot(x - stroke.points[0], x - stroke.points[0]);
+      for (size_t i = 0; i + 1 < stroke.points.size(); ++i) {
+        const Vec3 a = stroke.points[i], ab = stroke.points[i + 1] - a;
+        const double ab2 = glm::dot(ab, ab);
+        const double t = ab2 > 0.0 ? std::clamp(glm::dot(x - a, ab) / ab2, 0.0, 1.0) : 0.0;
+        r2 = std::min(r2, glm::dot(x - a - t * ab, x - a - t * ab));
+      }
+      to_region = std::max(std::sqrt(r2) - stroke.radius, 0.0);
+    }
+    gap = std::min(gap, to_region);
+    if (gap == 0.0) return global;
+  }
+  return std::max(global, std::min(std::abs(value - level), gap));
 }
 
 std::vector<Vec3> SculptedCanvas::display_vertices(double tolerance) const {

@@ -54,6 +54,10 @@ class SculptedCanvas final : public CanvasField {
   // the polyline bends, the closest point jumps across the bend's bisector and K_j with it;
   // the bound ignores that jump, which is small when neighbouring K_{j,i} are alike.)
   double lipschitz_bound() const override;
+  // §3.4.1: outside every stroke's region of influence, f = f_proxy (1-Lipschitz) up to the
+  // nearest region, so the level set is at least min(|f - l|, distance to that region) away;
+  // the larger of that and |f - l| / L. Inside a region, |f - l| / L.
+  double level_set_clearance(const Vec3& x, double value, double level) const override;
 
   const ProxySignedDistance& proxy() const { return *proxy_; }
 

@@ -171,6 +171,45 @@ TEST(SculptedCanvas, LipschitzBoundHoldsOnRandomPairs) {
   }
 }
 
+TEST(SculptedCanvas, LevelSetClearanceIsABallTheLevelSetDoesNotEnter) {
+  // Many strong strokes make the global bound L large; away from them the clearance of
+  // §3.4.1 is the proxy's |f - l|, but never a ball that reaches the level set.
+  SculptedCanvas canvas(sphere_proxy());
+  std::mt19937 rng(6);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int j = 0; j < 20; ++j) {
+    SculptStroke stroke;
+    const Vec3 d = glm::normalize(Vec3(n(rng), n(rng), std::abs(n(rng))));
+    stroke.points = {d, glm::normalize(d + Vec3(0.05, 0.0, 0.0))};
+    stroke.radius = 0.1;
+    stroke.strength = 0.9;
+    canvas.add_sculpt_stroke(stroke);
+  }
+  EXPECT_GT(canvas.lipschitz_bound(), 5.0);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  int larger = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 x(u(rng), u(rng), u(rng));
+    for (double level : {0.0, 0.05}) {
+      const double f = canvas.value(x);
+      const double clearance = canvas.level_set_clearance(x, f, level);
+      EXPECT_GE(clearance, std::abs(f - level) / canvas.lipschitz_bound() * (1.0 - 1e-12));
+      if (clearance > 1.5 * std::abs(f - level) / canvas.lipschitz_bound()) ++larger;
+      for (int k = 0; k < 20; ++k) {
+        const Vec3 y = x + clearance * std::cbrt(std::uniform_real_distribution<double>(0.0, 1.0)(rng)) *
+                               glm::normalize(Vec3(n(rng), n(rng), n(rng)));
+        EXPECT_EQ(canvas.value(y) > level, f > level);
+      }
+    }
+  }
+  EXPECT_GT(larger, 100);
+  // Sphere tracing from far away gets there in far fewer steps than L alone would allow.
+  const std::optional<double> t = sphere_trace(canvas, Vec3(0.0, 0.0, -4.0), Vec3(0.0, 0.0, 1.0), 0.0,
+                                               0.0, 10.0, 1e-9, 60);
+  ASSERT_TRUE(t);
+  EXPECT_NEAR(canvas.value(Vec3(0.0, 0.0, -4.0 + *t)), 0.0, 1e-9);
+}
+
 TEST(SculptedCanvas, DisplayVerticesLieOnTheSculptedZeroLevelSet) {
   SculptedCanvas canvas(sphere_proxy());
   SculptStroke stroke;
