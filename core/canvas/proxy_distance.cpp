@@ -615,6 +615,11 @@ uint32_t ProxySignedDistance::Impl::closest_record(const Vec3& x, double& best2)
       if (child & kLeafBit) {
         const uint32_t leaf_first = (child & ~kLeafBit) >> 3;
         _mm_prefetch(reinterpret_cast<const char*>(&leaf_planes[leaf_first / 4]), _MM_HINT_T0);
+        // And its triangle records: strokes keep reaching new triangles at their front, whose
+        // records are not in cache (the loads of records were the hottest instructions).
+        const char* leaf_records = reinterpret_cast<const char*>(&records[leaf_first]);
+        for (int line = 0; line < int((child & 7u) * sizeof(TriangleRecord) / 64); ++line)
+          _mm_prefetch(leaf_records + 64 * line, _MM_HINT_T0);
       } else {
         _mm_prefetch(reinterpret_cast<const char*>(&nodes[child]), _MM_HINT_T0);
         _mm_prefetch(reinterpret_cast<const char*>(&nodes[child]) + 64, _MM_HINT_T0);
