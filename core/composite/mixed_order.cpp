@@ -68,18 +68,16 @@ class MixedOrderSolver {
   static Rgba add_scaled(const Rgba& a, double w, const Rgba& b) {
     return {a.red_green + w * b.red_green, a.blue_alpha + w * b.blue_alpha};
   }
-  // In the β form (c, β = 1 - α) of §2.2.1, (c1, β1) ⊕ (c2, β2) = (c1 + β1 c2, β1 β2): the
-  // top's colour with a zero transmittance lane, plus β1 times the bottom.
-  static Rgba over_in_beta_form(const Rgba& top, const Rgba& bottom) {
-    const double beta = top.blue_alpha[1];
-    return {top.red_green + beta * bottom.red_green,
-            Rgba::Pair{top.blue_alpha[0], 0.0} + beta * bottom.blue_alpha};
+  using TreeNode = MixedOrderWorkspace::TreeNode;
+  static constexpr TreeNode kEmptyLeaf{0.0f, 0.0f, 0.0f, 0.0f};  // no fragment
+  // top ⊕ bottom = top + (1 - α_top) bottom (§2.2.1, premultiplied), all four lanes at once.
+  static TreeNode over(TreeNode top, TreeNode bottom) { return top + (1.0f - top[3]) * bottom; }
+  static TreeNode tree_leaf(const MixedOrderFragment& f) {
+    return TreeNode{f.color.x, f.color.y, f.color.z, f.alpha};
   }
-  // (c, α) <-> (c, 1 - α).
-  static Rgba to_beta_form(const Rgba& value) {
-    return {value.red_green, Rgba::Pair{value.blue_alpha[0], 1.0 - value.blue_alpha[1]}};
+  static Rgba to_rgba(TreeNode node) {
+    return {Rgba::Pair{double(node[0]), double(node[1])}, Rgba::Pair{double(node[2]), double(node[3])}};
   }
-  static constexpr Rgba kEmptyLeaf{{0.0, 0.0}, {0.0, 1.0}};  // (0, β = 1): no fragment
 
   size_t input_index(size_t position) const { return size_t(ws_.depth_keys[position] & 0xffffffffu); }
   const MixedOrderFragment& at_depth(size_t position) const {
@@ -174,12 +172,12 @@ class MixedOrderSolver {
   // node holds the composite of its children in reverse order, the right child (later
   // strokes) on top. Both children are read back from memory: choosing the sibling by the
   // parity of the node on the path would mispredict half the time, and costs more.
-  void set_leaf(size_t rank, Rgba value) {
-    Rgba* tree = ws_.tree.data();
+  void set_leaf(size_t rank, TreeNode value) {
+    TreeNode* tree = ws_.tree.data();
     size_t node = leaf_count_ + rank;
     tree[node] = value;
     for (node >>= 1; node != 0; node >>= 1)
-      tree[node] = over_in_beta_form(tree[2 * node + 1], tree[2 * node]);
+      tree[node] = over(tree[2 * node + 1], tree[2 * node]);
   }
 
   // γd(z_i) (c'_i, α'_i) of §2.2.5 for every kept fragment (the factor cancels in c'_i / α'_i).
@@ -200,18 +198,20 @@ class MixedOrderSolver {
       if (ws_.tree.size() < 2 * leaf_count_) ws_.tree.resize(2 * leaf_count_, kEmptyLeaf);
     }
     // The four event positions of every fragment, in depth order, relative to the nearest
-    // fragment (in double: full precision), and its (c_i, α_i).
+    // fragment (in double: full precision), and for the plain sum its (c_i, α_i).
     auto& events = ws_.events;
     auto& fragment_rgba = ws_.fragment_rgba;
     auto& box_integrals = ws_.box_integrals;
     events.resize(n + 1);
-    fragment_rgba.resize(n);
     box_integrals.resize(n);
-    for (size_t p = 0; p < n; ++p) {
-      const MixedOrderFragment& f = at_depth(p);
-      events[p] = events_at(double(f.depth) - origin_);
-      fragment_rgba[p] = Rgba{Rgba::Pair{double(f.color.x), double(f.color.y)},
-                              Rgba::Pair{double(f.color.z), double(f.alpha)}};
+    for (size_t p = 0; p < n; ++p) events[p] = events_at(double(at_depth(p).depth) - origin_);
+    if (!PaintOrderTree) {
+      fragment_rgba.resize(n);
+      for (size_t p = 0; p < n; ++p) {
+        const MixedOrderFragment& f = at_depth(p);
+        fragment_rgba[p] = Rgba{Rgba::Pair{double(f.color.x), double(f.color.y)},
+                                Rgba::Pair{double(f.color.z), double(f.alpha)}};
+      }
     }
     constexpr double kBeyond = std::numeric_limits<double>::infinity();
     // A sentinel after the last fragment, whose events never come.
@@ -229,7 +229,7 @@ class MixedOrderSolver {
       position = next;
       for (; events[entered].enter <= position; ++entered) {
         if (PaintOrderTree)
-          set_leaf(ws_.rank[entered], to_beta_form(fragment_rgba[entered]));
+          set_leaf(ws_.rank[entered], tree_leaf(at_depth(entered)));
         else
           s = add(s, fragment_rgba[entered]);
       }
@@ -242,7 +242,7 @@ class MixedOrderSolver {
       for (; events[opened].open <= position; ++opened) box_integrals[opened] = integral;
       for (; events[closed].close <= position; ++closed)
         box_integrals[closed] = subtract(integral, box_integrals[closed]);
-      if (PaintOrderTree) s = to_beta_form(ws_.tree[1]);
+      if (PaintOrderTree) s = to_rgba(ws_.tree[1]);
     }
     // The fragments still in the S window leave it, emptying the tree.
     if (PaintOrderTree)

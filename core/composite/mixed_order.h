@@ -81,9 +81,8 @@ class MixedOrderWorkspace {
 
  private:
   friend class MixedOrderSolver;
-  // Premultiplied (r, g, b, α), or (r, g, b, β = 1 - α) in the tree, in double, as two
-  // SSE-sized vectors so that the over operator is one multiply-add per lane. In double: c / α
-  // of nearly transparent paint would come apart in float.
+  // Premultiplied (r, g, b, α) in double, as two SSE-sized vectors: S, its running integral
+  // and the box integrals, whose differences and ratios c' / α' need the precision.
   struct Rgba {
     typedef double Pair __attribute__((vector_size(16)));
     Pair red_green;
@@ -99,8 +98,12 @@ class MixedOrderWorkspace {
     double enter, open, close, exit;
   };
   FrameVector<Events> events;
-  FrameVector<Rgba> fragment_rgba;        // per depth-order position: (c_i, α_i)
-  FrameVector<Rgba> tree;                 // binary tree over ranks in the β form, root at 1
+  FrameVector<Rgba> fragment_rgba;        // depth only, per depth-order position: (c_i, α_i)
+  // A node of the paint tree: premultiplied (r, g, b, α) in single precision, one SSE vector.
+  // The fragments' own values are floats, and in this form a composite only ever adds
+  // (c1 + (1 - α1) c2): nothing cancels, however transparent the paint.
+  typedef float TreeNode __attribute__((vector_size(16)));
+  FrameVector<TreeNode> tree;             // binary tree over ranks, root at 1
   FrameVector<Rgba> box_integrals;        // per depth-order position: γd(z_i) (c'_i, α'_i)
 };
 
