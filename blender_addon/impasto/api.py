@@ -4,7 +4,8 @@
     numbers = api.add_strokes(layer, [points_a, points_b], width_px=12, camera=scene.camera,
                               color=[(1, 0, 0), (0, 0, 1)])
 
-World points are stored in the layer's local space; stroke numbers are global across the
+World points are stored in the layer's local space (in the proxy's rest pose when the layer
+follows its proxy's deformation, animation/skinning.py); stroke numbers are global across the
 stroke layers of the scene (a new stroke gets the largest number so far + 1).
 """
 import bpy
@@ -12,6 +13,7 @@ import numpy as np
 
 from . import core_module, layer_mesh
 from .export import camera as camera_export
+from .animation import skinning
 from .export.strokes import is_stroke_layer
 
 STROKE_SETTING_NAMES = ("color", "width_px", "spacing", "flow", "brush", "pressure_width",
@@ -219,6 +221,13 @@ def add_strokes(layer, points, *, radius=None, width_px=None, camera=None, scene
     layer_from_world = np.linalg.inv(matrix_world)
     local_points = world_points @ layer_from_world[:3, :3].T + layer_from_world[:3, 3]
     local_radius = world_radius / abs(np.linalg.det(matrix_world[:3, :3])) ** (1.0 / 3.0)
+    # A layer that follows its proxy stores rest positions M^-1 p, bound in the proxy's
+    # current pose, so the strokes show where they were painted (thesis §4.3).
+    skin_binding = None
+    if skinning.layer_proxy(layer) is not None:
+        local_points, skin_vertex, skin_weight, _ = skinning.rest_from_posed(
+            layer, skinning.layer_proxy(layer), depsgraph, local_points)
+        skin_binding = (skin_vertex, skin_weight)
 
     first_number = next_stroke_number(scene)
     stroke_numbers = np.arange(first_number, first_number + stroke_count, dtype=np.int32)
@@ -232,6 +241,8 @@ def add_strokes(layer, points, *, radius=None, width_px=None, camera=None, scene
          "pressure": point_pressure.astype(np.float32),
          "reference_screen": reference_screen.astype(np.float32)},
         settings)
+    if skin_binding is not None:
+        skinning.store_binding(layer, depsgraph, *skin_binding)
     return stroke_numbers
 
 

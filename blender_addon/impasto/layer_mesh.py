@@ -207,3 +207,57 @@ def selected_stroke_mask(mesh):
     if len(starts) < 2:
         return np.zeros(0, bool)
     return np.logical_or.reduceat(selected_sorted, starts[:-1])
+
+
+# The skin binding of each point (thesis §4.3, see animation/skinning.py): the proxy vertices
+# of its closest triangle and their barycentric weights. Kept apart from ALL_ATTRIBUTES: only
+# layers that follow a proxy have them. A point whose weights do not sum to 1 (e.g. the zeros
+# Blender gives points added later) is unbound. The proxy vertex count the binding refers to
+# is the mesh's custom property SKIN_VERTEX_COUNT_PROPERTY.
+SKIN_ATTRIBUTES = {
+    "skin_vertex_0": ("impasto_skin_vertex_0", 'INT', ()),
+    "skin_vertex_1": ("impasto_skin_vertex_1", 'INT', ()),
+    "skin_vertex_2": ("impasto_skin_vertex_2", 'INT', ()),
+    "skin_weight": ("impasto_skin_weight", 'FLOAT_VECTOR', (3,)),
+}
+SKIN_VERTEX_COUNT_PROPERTY = "impasto_skin_vertex_count"
+
+
+def has_skin_binding(mesh):
+    return all(mesh.attributes.get(name) is not None for name, _, _ in SKIN_ATTRIBUTES.values())
+
+
+def read_skin_binding(mesh):
+    """(vertex (P,3) int32, weight (P,3) float32, proxy vertex count) in vertex order, or None
+    when the mesh has no binding attributes."""
+    if not has_skin_binding(mesh):
+        return None
+    point_count = len(mesh.vertices)
+    vertex = np.empty((point_count, 3), np.int32)
+    for column in range(3):
+        values = np.empty(point_count, np.int32)
+        mesh.attributes[SKIN_ATTRIBUTES[f"skin_vertex_{column}"][0]].data.foreach_get("value", values)
+        vertex[:, column] = values
+    weight = np.empty(point_count * 3, np.float32)
+    mesh.attributes[SKIN_ATTRIBUTES["skin_weight"][0]].data.foreach_get("vector", weight)
+    return vertex, weight.reshape(-1, 3), int(mesh.get(SKIN_VERTEX_COUNT_PROPERTY, -1))
+
+
+def write_skin_binding(mesh, vertex, weight, proxy_vertex_count):
+    """Stores a binding of every point (vertex order): vertex (P,3) int32, weight (P,3)."""
+    for name, attribute_type, _ in SKIN_ATTRIBUTES.values():
+        existing = mesh.attributes.get(name)
+        if existing is not None and (existing.data_type != attribute_type or
+                                     existing.domain != 'POINT'):
+            mesh.attributes.remove(existing)
+            existing = None
+        if existing is None:
+            mesh.attributes.new(name, attribute_type, 'POINT')
+    vertex = np.ascontiguousarray(vertex, np.int32).reshape(-1, 3)
+    for column in range(3):
+        mesh.attributes[SKIN_ATTRIBUTES[f"skin_vertex_{column}"][0]].data.foreach_set(
+            "value", np.ascontiguousarray(vertex[:, column]))
+    mesh.attributes[SKIN_ATTRIBUTES["skin_weight"][0]].data.foreach_set(
+        "vector", np.ascontiguousarray(weight, np.float32).ravel())
+    mesh[SKIN_VERTEX_COUNT_PROPERTY] = int(proxy_vertex_count)
+    mesh.update()

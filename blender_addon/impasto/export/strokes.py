@@ -2,6 +2,7 @@
 import numpy as np
 
 from .. import core_module, layer_mesh
+from ..animation import skinning
 from . import brushes as brush_export
 
 
@@ -27,6 +28,17 @@ def layer_to_world(strokes, matrix_world):
     position = strokes["position"].astype(np.float64) @ linear.T + matrix_world[:3, 3]
     radius_scale = abs(np.linalg.det(linear)) ** (1.0 / 3.0)
     return position.astype(np.float32), (strokes["world_radius"] * radius_scale).astype(np.float32)
+
+
+def layer_world_points(obj, matrix_world, arrays, frame_poses):
+    """World positions (P,3) and radii (P,) of a layer's points this frame: the rest-pose
+    local points skinned to the proxy's pose (layers that follow a proxy, thesis §4.3), then
+    through `matrix_world`. arrays: layer_mesh.read_strokes of the layer; frame_poses: an
+    animation.skinning.FramePoses of the depsgraph."""
+    posed = dict(arrays)
+    posed["position"] = skinning.skin_layer_points(obj, arrays["position"], arrays["point_order"],
+                                                   frame_poses)
+    return layer_to_world(posed, matrix_world)
 
 
 def core_strokes(arrays, position, world_radius, brush_offset=0, opacity=1.0):
@@ -62,12 +74,14 @@ class GatheredStrokes:
 
 def gather_strokes(depsgraph, with_brush_alphas=False):
     """Every visible stroke layer of `depsgraph` in one `_impasto.Strokes` (world positions =
-    evaluated matrix_world @ local), with the brushes of all layers concatenated and each
-    layer's brush indices offset accordingly. Raises ValueError naming the layer and stroke
+    evaluated matrix_world @ local, the local points first skinned to the proxy's pose for
+    layers that follow their proxy: animation/skinning.py), with the brushes of all layers
+    concatenated and each layer's brush indices offset accordingly. Raises ValueError naming the layer and stroke
     on bad strokes, RuntimeError on brush images that cannot be loaded."""
     impasto = core_module.require()
     combined = None
     brushes, brush_alphas = [], []
+    frame_poses = skinning.FramePoses(depsgraph)
     for obj, matrix_world in visible_layer_instances(depsgraph):
         arrays = layer_mesh.read_strokes(obj.data)
         if len(arrays["stroke_start"]) < 2:
@@ -80,7 +94,7 @@ def gather_strokes(depsgraph, with_brush_alphas=False):
             stroke = int(np.flatnonzero(arrays["brush"] == bad)[0])
             raise ValueError(f"stroke layer '{layer_name}': stroke {stroke} uses brush {bad} but "
                              f"the layer has {len(layer_brushes)} brush(es)")
-        position, world_radius = layer_to_world(arrays, matrix_world)
+        position, world_radius = layer_world_points(obj, matrix_world, arrays, frame_poses)
         strokes = core_strokes(arrays, position, world_radius, brush_offset=len(brushes),
                                opacity=obj.impasto.opacity)
         for brush in layer_brushes:

@@ -2,12 +2,14 @@
 import bpy
 
 from . import layer
+from ..animation import operators as animation
 
 classes = (
     layer.IMPASTO_OT_new_stroke_layer,
     layer.IMPASTO_OT_add_brush,
     layer.IMPASTO_OT_remove_brush,
     layer.IMPASTO_OT_apply_stroke_settings,
+    animation.IMPASTO_OT_rebind_to_proxy,
 )
 
 # Blender's helper: registers in order, unregisters in reverse.

@@ -77,6 +77,12 @@ class IMPASTO_PG_layer(bpy.types.PropertyGroup):
                     "they never show through each other (animatable; the viewport shows it "
                     "as flow)",
     )
+    follow_proxy_deformation: bpy.props.BoolProperty(
+        name="Follow Proxy Deformation", default=True,
+        description="Strokes follow the deformation of the proxy (the mesh parent) by stroke "
+                    "skinning: armature, shape keys and modifiers that keep its vertices move "
+                    "them; strokes are stored in the proxy's rest pose",
+    )
     brushes: bpy.props.CollectionProperty(type=IMPASTO_PG_brush, name="Brushes")
     active_brush_index: bpy.props.IntProperty(name="Active Brush", default=0, min=0)
     stroke_settings: bpy.props.PointerProperty(

@@ -22,6 +22,10 @@ def draw_layer(layout, layer):
     layout.label(text=f"{layer_mesh.stroke_count(layer.data)} strokes, "
                       f"{len(layer.data.vertices)} points")
     layout.prop(settings, "opacity", slider=True)
+    if layer.parent is not None and layer.parent.type == 'MESH':
+        row = layout.row(align=True)
+        row.prop(settings, "follow_proxy_deformation")
+        row.operator("impasto.rebind_to_proxy", text="", icon='FILE_REFRESH')
 
     layout.label(text="Brushes")
     row = layout.row()
