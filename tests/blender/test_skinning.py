@@ -11,7 +11,7 @@ from mathutils.bvhtree import BVHTree
 
 from helpers import add_camera, read_image, render_to
 from impasto import api, layer_mesh
-from impasto.animation import skinning
+from impasto.animation.frame import FrameAnimation
 from impasto.export import strokes as stroke_export
 
 
@@ -39,7 +39,7 @@ def world_points(layer):
     arrays = layer_mesh.read_strokes(evaluated.data)
     position, _ = stroke_export.layer_world_points(
         evaluated, np.array(evaluated.matrix_world, np.float64), arrays,
-        skinning.FramePoses(depsgraph))
+        FrameAnimation(depsgraph))
     return position.astype(np.float64)
 
 

@@ -2,7 +2,7 @@
 import bpy
 
 from ..export.strokes import is_stroke_layer
-from . import skinning
+from . import configuration, skinning
 
 
 class IMPASTO_OT_rebind_to_proxy(bpy.types.Operator):
@@ -26,3 +26,154 @@ class IMPASTO_OT_rebind_to_proxy(bpy.types.Operator):
             return {'CANCELLED'}
         self.report({'INFO'}, f"bound {count} point(s) to '{layer.parent.name}'")
         return {'FINISHED'}
+
+
+def _scene_op_error(operator, error):
+    operator.report({'ERROR'}, str(error))
+    return {'CANCELLED'}
+
+
+class IMPASTO_OT_add_dimension(bpy.types.Operator):
+    """Add a dimension to the scene's configuration space: a float property reached by a data path from the active object (or from the scene)"""
+    bl_idname = "impasto.add_configuration_dimension"
+    bl_label = "Add Configuration Dimension"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    data_path: bpy.props.StringProperty(
+        name="Data Path", description="e.g. pose.bones[\"forearm\"].rotation_quaternion[1], "
+                                      "data.shape_keys.key_blocks[\"Smile\"].value, location[2]")
+    from_scene: bpy.props.BoolProperty(name="From the Scene", default=False,
+                                       description="The path starts at the scene, not the "
+                                                   "active object")
+    scale: bpy.props.FloatProperty(name="Scale", default=1.0, min=1e-6)
+
+    def invoke(self, context, event):
+        return context.window_manager.invoke_props_dialog(self, width=400)
+
+    def execute(self, context):
+        target = None if self.from_scene else context.active_object
+        try:
+            configuration.add_dimension(context.scene, target, self.data_path, self.scale)
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        context.scene.impasto_configuration.active_dimension_index = \
+            len(context.scene.impasto_configuration.dimensions) - 1
+        return {'FINISHED'}
+
+
+class IMPASTO_OT_remove_dimension(bpy.types.Operator):
+    """Remove the active dimension of the configuration space (and its coordinate from every key)"""
+    bl_idname = "impasto.remove_configuration_dimension"
+    bl_label = "Remove Configuration Dimension"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return len(context.scene.impasto_configuration.dimensions) > 0
+
+    def execute(self, context):
+        space = context.scene.impasto_configuration
+        try:
+            configuration.remove_dimension(context.scene, space.active_dimension_index)
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        return {'FINISHED'}
+
+
+class _LayerKeyOperator:
+    @classmethod
+    def poll(cls, context):
+        return is_stroke_layer(context.active_object)
+
+    @staticmethod
+    def active_key_index(context):
+        layer = context.active_object
+        index = layer.impasto.active_configuration_key_index
+        if not 0 <= index < len(layer.impasto.configuration_keys):
+            raise ValueError(f"layer '{layer.name}' has no active configuration key")
+        return index
+
+
+class IMPASTO_OT_key_configuration(_LayerKeyOperator, bpy.types.Operator):
+    """Key the active layer's opacity and/or stroke positions at the current configuration"""
+    bl_idname = "impasto.key_configuration"
+    bl_label = "Key Current Configuration"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    use_opacity: bpy.props.BoolProperty(name="Opacity", default=True,
+                                        description="Key the layer's Opacity setting")
+    use_position: bpy.props.BoolProperty(name="Positions", default=True,
+                                         description="Key the stroke positions as shown now")
+
+    def execute(self, context):
+        layer, scene = context.active_object, context.scene
+        try:
+            configuration.key_configuration(
+                layer, scene, opacity=layer.impasto.opacity if self.use_opacity else None,
+                positions=configuration.current_rest_positions(layer, scene)
+                if self.use_position else None)
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        return {'FINISHED'}
+
+
+class IMPASTO_OT_update_configuration_key(_LayerKeyOperator, bpy.types.Operator):
+    """Move the active key to the current configuration, with the layer's Opacity setting (opacity keys) and the positions shown now (position keys)"""
+    bl_idname = "impasto.update_configuration_key"
+    bl_label = "Update Key"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    def execute(self, context):
+        layer, scene = context.active_object, context.scene
+        try:
+            index = self.active_key_index(context)
+            key = layer.impasto.configuration_keys[index]
+            positions = configuration.current_rest_positions(layer, scene) \
+                if key.use_position else None
+            configuration.update_key(layer, index, scene,
+                                     layer.impasto.opacity if key.use_opacity else None,
+                                     positions)
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        return {'FINISHED'}
+
+
+class IMPASTO_OT_remove_configuration_key(_LayerKeyOperator, bpy.types.Operator):
+    """Delete the active configuration key of the layer"""
+    bl_idname = "impasto.remove_configuration_key"
+    bl_label = "Delete Key"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    def execute(self, context):
+        try:
+            configuration.remove_key(context.active_object, self.active_key_index(context))
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        return {'FINISHED'}
+
+
+class IMPASTO_OT_jump_to_configuration_key(_LayerKeyOperator, bpy.types.Operator):
+    """Set the rig's properties (every configuration dimension) back to the active key's configuration"""
+    bl_idname = "impasto.jump_to_configuration_key"
+    bl_label = "Jump to Key"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    def execute(self, context):
+        layer = context.active_object
+        try:
+            key = layer.impasto.configuration_keys[self.active_key_index(context)]
+            configuration.jump_to_key(context.scene, key)
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        return {'FINISHED'}
+
+
+classes = (
+    IMPASTO_OT_rebind_to_proxy,
+    IMPASTO_OT_add_dimension,
+    IMPASTO_OT_remove_dimension,
+    IMPASTO_OT_key_configuration,
+    IMPASTO_OT_update_configuration_key,
+    IMPASTO_OT_remove_configuration_key,
+    IMPASTO_OT_jump_to_configuration_key,
+)

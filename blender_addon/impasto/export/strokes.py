@@ -2,7 +2,7 @@
 import numpy as np
 
 from .. import core_module, layer_mesh
-from ..animation import skinning
+from ..animation.frame import FrameAnimation
 from . import brushes as brush_export
 
 
@@ -30,14 +30,13 @@ def layer_to_world(strokes, matrix_world):
     return position.astype(np.float32), (strokes["world_radius"] * radius_scale).astype(np.float32)
 
 
-def layer_world_points(obj, matrix_world, arrays, frame_poses):
+def layer_world_points(obj, matrix_world, arrays, frame):
     """World positions (P,3) and radii (P,) of a layer's points this frame: the rest-pose
-    local points skinned to the proxy's pose (layers that follow a proxy, thesis §4.3), then
-    through `matrix_world`. arrays: layer_mesh.read_strokes of the layer; frame_poses: an
-    animation.skinning.FramePoses of the depsgraph."""
+    local points with the layer's configuration keys applied and skinned to the proxy's pose
+    (thesis §4.3-4.4, animation/frame.py), then through `matrix_world`. arrays:
+    layer_mesh.read_strokes of the layer; frame: an animation.frame.FrameAnimation."""
     posed = dict(arrays)
-    posed["position"] = skinning.skin_layer_points(obj, arrays["position"], arrays["point_order"],
-                                                   frame_poses)
+    posed["position"] = frame.posed_local_points(obj, arrays)
     return layer_to_world(posed, matrix_world)
 
 
@@ -74,14 +73,15 @@ class GatheredStrokes:
 
 def gather_strokes(depsgraph, with_brush_alphas=False):
     """Every visible stroke layer of `depsgraph` in one `_impasto.Strokes` (world positions =
-    evaluated matrix_world @ local, the local points first skinned to the proxy's pose for
-    layers that follow their proxy: animation/skinning.py), with the brushes of all layers
-    concatenated and each layer's brush indices offset accordingly. Raises ValueError naming the layer and stroke
-    on bad strokes, RuntimeError on brush images that cannot be loaded."""
+    evaluated matrix_world @ local, the local points first keyed and skinned to the proxy's
+    pose, animation/frame.py; the opacity keyed too), with the brushes of all layers
+    concatenated and each layer's brush indices offset accordingly. Raises ValueError naming
+    the layer and stroke on bad strokes (the proxy or configuration key on bad animation
+    data), RuntimeError on brush images that cannot be loaded."""
     impasto = core_module.require()
     combined = None
     brushes, brush_alphas = [], []
-    frame_poses = skinning.FramePoses(depsgraph)
+    frame = FrameAnimation(depsgraph)
     for obj, matrix_world in visible_layer_instances(depsgraph):
         arrays = layer_mesh.read_strokes(obj.data)
         if len(arrays["stroke_start"]) < 2:
@@ -94,9 +94,9 @@ def gather_strokes(depsgraph, with_brush_alphas=False):
             stroke = int(np.flatnonzero(arrays["brush"] == bad)[0])
             raise ValueError(f"stroke layer '{layer_name}': stroke {stroke} uses brush {bad} but "
                              f"the layer has {len(layer_brushes)} brush(es)")
-        position, world_radius = layer_world_points(obj, matrix_world, arrays, frame_poses)
+        position, world_radius = layer_world_points(obj, matrix_world, arrays, frame)
         strokes = core_strokes(arrays, position, world_radius, brush_offset=len(brushes),
-                               opacity=obj.impasto.opacity)
+                               opacity=frame.layer_opacity(obj))
         for brush in layer_brushes:
             brushes.append(brush_export.core_brush(brush, layer_name))
             if with_brush_alphas:

@@ -9,8 +9,7 @@ classes = (
     layer.IMPASTO_OT_add_brush,
     layer.IMPASTO_OT_remove_brush,
     layer.IMPASTO_OT_apply_stroke_settings,
-    animation.IMPASTO_OT_rebind_to_proxy,
-)
+) + animation.classes
 
 # Blender's helper: registers in order, unregisters in reverse.
 register, unregister = bpy.utils.register_classes_factory(classes)

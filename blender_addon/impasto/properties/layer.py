@@ -4,6 +4,8 @@ import math
 
 import bpy
 
+from ..animation.properties import IMPASTO_PG_configuration_key
+
 
 class IMPASTO_PG_brush(bpy.types.PropertyGroup):
     """One brush of a layer; a stroke's brush index points into the layer's brush list."""
@@ -83,6 +85,11 @@ class IMPASTO_PG_layer(bpy.types.PropertyGroup):
                     "skinning: armature, shape keys and modifiers that keep its vertices move "
                     "them; strokes are stored in the proxy's rest pose",
     )
+    configuration_keys: bpy.props.CollectionProperty(
+        type=IMPASTO_PG_configuration_key, name="Configuration Keys",
+        description="Opacity and position keys of this layer in the scene's configuration space",
+    )
+    active_configuration_key_index: bpy.props.IntProperty(name="Active Key", default=0, min=0)
     brushes: bpy.props.CollectionProperty(type=IMPASTO_PG_brush, name="Brushes")
     active_brush_index: bpy.props.IntProperty(name="Active Brush", default=0, min=0)
     stroke_settings: bpy.props.PointerProperty(

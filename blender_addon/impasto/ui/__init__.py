@@ -4,6 +4,7 @@ unregistered in reverse."""
 import bpy
 
 from . import compat, layer, render, viewport
+from ..animation import ui as animation
 
 classes = (
     render.IMPASTO_PT_render_settings,
@@ -13,7 +14,7 @@ classes = (
     layer.IMPASTO_PT_layer,
     layer.IMPASTO_PT_layer_sidebar,
     viewport.IMPASTO_PT_viewport,
-)
+) + animation.classes
 
 
 def draw_add_menu(self, context):
