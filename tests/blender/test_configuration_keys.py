@@ -198,3 +198,21 @@ def test_bad_configuration_input_is_a_clear_error(scene, tmp_path):
     scene.render.filepath = str(tmp_path / "error.exr")
     with pytest.raises(RuntimeError, match="does not resolve"):
         bpy.ops.render.render(write_still=True)
+
+
+def test_undo_restores_keys_and_their_positions(scene):
+    layer, control, _, keyed = keyed_layer(scene, np.random.default_rng(7))
+    bpy.context.view_layer.objects.active = layer
+    bpy.ops.ed.undo_push(message="keyed layer")
+    control.location.x = 2.0
+    before = evaluate(layer)
+    layer.impasto.active_configuration_key_index = 1
+    assert bpy.ops.impasto.remove_configuration_key() == {'FINISHED'}
+    bpy.ops.ed.undo_push(message="key removed")
+    bpy.ops.ed.undo()
+    layer = bpy.data.objects["Strokes"]
+    bpy.data.objects["Control"].location.x = 2.0
+    assert len(layer.impasto.configuration_keys) == 3
+    after = evaluate(layer)
+    assert after[0] == before[0]
+    np.testing.assert_array_equal(after[1], before[1])

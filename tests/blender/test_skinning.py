@@ -274,3 +274,19 @@ def test_frame_rendered_alone_equals_the_frame_in_a_sequence(scene, tmp_path):
     np.testing.assert_array_equal(alone, in_sequence)
     scene.frame_set(1)
     assert np.abs(render_to(scene, str(tmp_path / "first.exr")) - alone).max() > 0.1
+
+
+def test_undo_restores_the_binding(scene):
+    proxy = cylinder_proxy(scene)
+    armature = two_bone_rig(scene, proxy)
+    bend(armature, math.radians(30))
+    layer = api.new_stroke_layer("Posed", proxy=proxy)
+    api.add_strokes(layer, [ring_points(0.7, np.linspace(0.1, 0.9, 5), [1.0])], radius=0.02)
+    bpy.ops.ed.undo_push(message="painted in a pose")
+    before = layer_mesh.read_skin_binding(layer.data)
+    api.add_strokes(layer, [ring_points(0.8, [0.2, 0.4], [2.0])], radius=0.02)
+    bpy.ops.ed.undo_push(message="one more stroke")
+    bpy.ops.ed.undo()
+    after = layer_mesh.read_skin_binding(bpy.data.objects["Posed"].data)
+    assert np.array_equal(after[0], before[0]) and np.array_equal(after[1], before[1])
+    assert after[2] == before[2]
