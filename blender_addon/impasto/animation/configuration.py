@@ -28,8 +28,14 @@ _interpolator_cache = {}
 _CACHE_SIZE = 64
 
 
+def tag_changed(data):
+    """Tells the depsgraph that keys or dimensions of a layer or scene changed (collection
+    edits from Python do not), so evaluated copies and the viewport see them."""
+    data.update_tag()
+
+
 def dimensions(scene):
-    return scene.impasto_configuration.dimensions
+    return scene.original.impasto_configuration.dimensions
 
 
 def _describe(dimension, index):
@@ -101,13 +107,66 @@ def key_weights(layer, keys, x, scale):
         raise ValueError(f"configuration keys of stroke layer '{layer.name}': {error}") from None
 
 
+def _settings(layer):
+    """The layer's key collections, from the original object: Python edits of add-on
+    properties do not reach the depsgraph's copies until something tags the object, and keys
+    are not animated. (Animated values, the Opacity setting and the dimensions' values, are
+    read from the evaluated data.)"""
+    return layer.original.impasto
+
+
 def opacity_keys(layer):
-    return [key for key in layer.impasto.configuration_keys if key.use_opacity]
+    """The layer's value slots of opacity: its keys with an opacity (in configuration space
+    or used by temporal keys only)."""
+    return [key for key in _settings(layer).configuration_keys if key.use_opacity]
 
 
 def position_keys(layer):
-    return [key for key in layer.impasto.configuration_keys
+    return [key for key in _settings(layer).configuration_keys
             if key.use_position and key.position_attribute]
+
+
+def _temporal_track(slot_count, frames, value_index, is_sentinel):
+    impasto = core_module.require()
+    cache_key = ("temporal", slot_count, frames.tobytes(), value_index.tobytes(),
+                 is_sentinel.tobytes())
+    cached = _interpolator_cache.get(cache_key)
+    if cached is None:
+        cached = impasto.TemporalTrack(frames, value_index, is_sentinel, slot_count)
+        if len(_interpolator_cache) >= _CACHE_SIZE:
+            _interpolator_cache.clear()
+        _interpolator_cache[cache_key] = cached
+    return cached
+
+
+def slot_weights(layer, slots, frame_configuration):
+    """Weights (len(slots) + 1,) of one keyed quantity of a layer this frame: one per value
+    slot (`slots`, a list of the layer's keys holding that quantity) and last the unkeyed
+    value (the layer's Opacity setting, or zero offsets). Configuration-space keys give the
+    configuration weights (§4.4.3; the unkeyed value alone without any); the layer's temporal
+    keys then override them between their sentinels (§4.5, `_impasto.TemporalTrack`)."""
+    all_keys = list(_settings(layer).configuration_keys)
+    slot_of_key = {all_keys.index(key): slot for slot, key in enumerate(slots)}
+    weights = np.zeros(len(slots) + 1, np.float64)
+    in_space = [slot for slot, key in enumerate(slots) if key.in_configuration_space]
+    if in_space:
+        x, scale = frame_configuration.point()
+        weights[in_space] = key_weights(layer, [slots[slot] for slot in in_space], x, scale)
+    else:
+        weights[-1] = 1.0
+    temporal = [key for key in _settings(layer).temporal_keys
+                if key.is_sentinel or key.slot in slot_of_key]
+    if any(not key.is_sentinel for key in temporal):
+        track = _temporal_track(
+            len(weights), np.array([key.frame for key in temporal], np.float64),
+            np.array([-1 if key.is_sentinel else slot_of_key[key.slot] for key in temporal],
+                     np.int32),
+            np.array([key.is_sentinel for key in temporal], bool))
+        try:
+            weights = np.asarray(track.blend(frame_configuration.frame(), weights), np.float64)
+        except ValueError as error:
+            raise ValueError(f"temporal keys of stroke layer '{layer.name}': {error}") from None
+    return weights
 
 
 def read_offsets(mesh, key):
@@ -122,7 +181,8 @@ def read_offsets(mesh, key):
 
 
 class FrameConfiguration:
-    """The configuration of one evaluation, read from the depsgraph when first needed."""
+    """The configuration and frame of one evaluation, read from the depsgraph when first
+    needed."""
 
     def __init__(self, scene, depsgraph):
         self.scene = scene
@@ -134,16 +194,19 @@ class FrameConfiguration:
             self._point = configuration_point(self.scene, self.depsgraph)
         return self._point
 
+    def frame(self):
+        return float(self.scene.frame_current_final)
+
 
 def keyed_opacity(layer, frame_configuration):
-    """The layer's opacity at this configuration: its keyed opacity when it has opacity keys,
-    else its Opacity setting."""
+    """The layer's opacity this frame: its keyed opacity when it has opacity keys (in
+    configuration space or on the timeline), else its Opacity setting."""
     keys = opacity_keys(layer)
     if not keys:
         return layer.impasto.opacity
-    x, scale = frame_configuration.point()
-    weights = key_weights(layer, keys, x, scale)
-    return float(core_module.require().keyed_opacity(weights, [key.opacity for key in keys]))
+    weights = slot_weights(layer, keys, frame_configuration)
+    values = [key.opacity for key in keys] + [layer.impasto.opacity]
+    return float(core_module.require().keyed_opacity(weights, values))
 
 
 def keyed_rest_positions(layer, mesh, positions, vertex_order, frame_configuration):
@@ -152,9 +215,9 @@ def keyed_rest_positions(layer, mesh, positions, vertex_order, frame_configurati
     keys = position_keys(layer)
     if not keys:
         return positions
-    x, scale = frame_configuration.point()
-    weights = key_weights(layer, keys, x, scale)
-    slots = np.stack([read_offsets(mesh, key)[vertex_order] for key in keys])
+    weights = slot_weights(layer, keys, frame_configuration)
+    slots = np.stack([read_offsets(mesh, key)[vertex_order] for key in keys] +
+                     [np.zeros((len(vertex_order), 3), np.float32)])
     offsets = core_module.require().blend_keyed_points(weights, np.ascontiguousarray(slots))
     return (positions + offsets).astype(np.float32)
 
@@ -179,6 +242,8 @@ def add_dimension(scene, target, data_path, scale=1.0):
     for layer in _layers(scene):
         for key in layer.impasto.configuration_keys:
             key.configuration.add().value = value
+        tag_changed(layer)
+    tag_changed(scene)
     return dimensions(scene)[index]
 
 
@@ -192,6 +257,8 @@ def remove_dimension(scene, index):
         for key in layer.impasto.configuration_keys:
             if index < len(key.configuration):
                 key.configuration.remove(index)
+        tag_changed(layer)
+    tag_changed(scene)
     scene.impasto_configuration.active_dimension_index = max(0, min(index, len(dims) - 1))
 
 
@@ -239,6 +306,7 @@ def write_key_values(layer, key, opacity=None, positions=None):
         mesh.attributes[key.position_attribute].data.foreach_set("vector", offsets.ravel())
         key.use_position = True
         mesh.update()
+    tag_changed(layer)
 
 
 def key_configuration(layer, scene, opacity=None, positions=None, name=None):
@@ -251,7 +319,8 @@ def key_configuration(layer, scene, opacity=None, positions=None, name=None):
     if len(x) == 0:
         raise ValueError("the scene's configuration space has no dimensions: add one first")
     for other in layer.impasto.configuration_keys:
-        if len(other.configuration) == len(x) and np.array_equal(key_point(other), x):
+        if other.in_configuration_space and len(other.configuration) == len(x) and \
+                np.array_equal(key_point(other), x):
             raise ValueError(f"layer '{layer.name}' already has key '{other.name}' at this "
                              "configuration: update it instead")
     keys = layer.impasto.configuration_keys
@@ -266,6 +335,7 @@ def key_configuration(layer, scene, opacity=None, positions=None, name=None):
         keys.remove(len(keys) - 1)
         raise
     layer.impasto.active_configuration_key_index = len(keys) - 1
+    tag_changed(layer)
     return key
 
 
@@ -277,6 +347,7 @@ def update_key(layer, index, scene, opacity=None, positions=None):
     for value in x:
         key.configuration.add().value = value
     write_key_values(layer, key, opacity, positions)
+    tag_changed(layer)
     return key
 
 
@@ -289,6 +360,14 @@ def remove_key(layer, index):
     if attribute is not None:
         layer.data.attributes.remove(attribute)
     keys.remove(index)
+    # Temporal keys showing this key's values go with it; later slots shift down by one.
+    temporal = layer.impasto.temporal_keys
+    for position in reversed(range(len(temporal))):
+        if not temporal[position].is_sentinel and temporal[position].slot == index:
+            temporal.remove(position)
+        elif temporal[position].slot > index:
+            temporal[position].slot -= 1
+    tag_changed(layer)
     layer.impasto.active_configuration_key_index = max(0, min(index, len(keys) - 1))
 
 

@@ -2,7 +2,7 @@
 import bpy
 
 from ..export.strokes import is_stroke_layer
-from . import configuration, skinning
+from . import configuration, skinning, temporal
 
 
 class IMPASTO_OT_rebind_to_proxy(bpy.types.Operator):
@@ -177,3 +177,44 @@ classes = (
     IMPASTO_OT_remove_configuration_key,
     IMPASTO_OT_jump_to_configuration_key,
 )
+
+
+class IMPASTO_OT_add_temporal_key(_LayerKeyOperator, bpy.types.Operator):
+    """Key the active layer on the timeline at the current frame: its Opacity setting and/or the positions shown now, or a sentinel bounding the temporal keys"""
+    bl_idname = "impasto.add_temporal_key"
+    bl_label = "Add Temporal Key"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    sentinel: bpy.props.BoolProperty(name="Sentinel", default=False)
+    use_opacity: bpy.props.BoolProperty(name="Opacity", default=True)
+    use_position: bpy.props.BoolProperty(name="Positions", default=False)
+
+    def execute(self, context):
+        layer, scene = context.active_object, context.scene
+        try:
+            temporal.add_temporal_key(
+                layer, float(scene.frame_current), sentinel=self.sentinel,
+                opacity=layer.impasto.opacity if self.use_opacity else None,
+                positions=configuration.current_rest_positions(layer, scene)
+                if self.use_position else None)
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        return {'FINISHED'}
+
+
+class IMPASTO_OT_remove_temporal_key(_LayerKeyOperator, bpy.types.Operator):
+    """Delete the active temporal key of the layer"""
+    bl_idname = "impasto.remove_temporal_key"
+    bl_label = "Delete Temporal Key"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    def execute(self, context):
+        layer = context.active_object
+        try:
+            temporal.remove_temporal_key(layer, layer.impasto.active_temporal_key_index)
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        return {'FINISHED'}
+
+
+classes += (IMPASTO_OT_add_temporal_key, IMPASTO_OT_remove_temporal_key)

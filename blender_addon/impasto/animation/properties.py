@@ -34,6 +34,11 @@ class IMPASTO_PG_configuration_key(bpy.types.PropertyGroup):
         type=IMPASTO_PG_coordinate, name="Configuration",
         description="The key's point in configuration space, one value per dimension",
     )
+    in_configuration_space: bpy.props.BoolProperty(
+        name="In Configuration Space", default=True,
+        description="The key has a configuration point; off for values that only temporal "
+                    "keys use",
+    )
     use_opacity: bpy.props.BoolProperty(name="Opacity Key", default=True)
     opacity: bpy.props.FloatProperty(
         name="Opacity", default=1.0, min=0.0, max=1.0, subtype='FACTOR',
@@ -47,6 +52,20 @@ class IMPASTO_PG_configuration_key(bpy.types.PropertyGroup):
     )
 
 
+class IMPASTO_PG_temporal_key(bpy.types.PropertyGroup):
+    """A key of a layer on the timeline (thesis §4.5): the values of one of the layer's keys
+    (its value slot) at a frame, or a sentinel that bounds where temporal keys apply."""
+    frame: bpy.props.FloatProperty(name="Frame", default=1.0)
+    is_sentinel: bpy.props.BoolProperty(
+        name="Sentinel", default=False,
+        description="Carries no value: the configuration keys alone apply beyond it",
+    )
+    slot: bpy.props.IntProperty(
+        name="Value", default=0, min=0,
+        description="Index of the layer key whose opacity and positions this key shows",
+    )
+
+
 class IMPASTO_PG_configuration_space(bpy.types.PropertyGroup):
     dimensions: bpy.props.CollectionProperty(type=IMPASTO_PG_dimension, name="Dimensions")
     active_dimension_index: bpy.props.IntProperty(name="Active Dimension", default=0, min=0)
@@ -56,5 +75,6 @@ classes = (
     IMPASTO_PG_dimension,
     IMPASTO_PG_coordinate,
     IMPASTO_PG_configuration_key,
+    IMPASTO_PG_temporal_key,
     IMPASTO_PG_configuration_space,
 )

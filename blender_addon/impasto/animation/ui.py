@@ -86,3 +86,36 @@ classes = (
     IMPASTO_PT_configuration_space,
     IMPASTO_PT_layer_configuration_keys,
 )
+
+
+class IMPASTO_UL_temporal_keys(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
+        row = layout.row(align=True)
+        row.prop(item, "frame", text="", emboss=False)
+        row.label(text="sentinel" if item.is_sentinel else item.name,
+                  icon='PMARKER' if item.is_sentinel else 'KEYFRAME')
+
+
+class IMPASTO_PT_layer_temporal_keys(bpy.types.Panel):
+    bl_label = "Temporal Keys"
+    bl_space_type = 'PROPERTIES'
+    bl_region_type = 'WINDOW'
+    bl_context = "object"
+    bl_parent_id = "IMPASTO_PT_layer"
+
+    @classmethod
+    def poll(cls, context):
+        return is_stroke_layer(context.object)
+
+    def draw(self, context):
+        settings = context.object.impasto
+        row = self.layout.row()
+        row.template_list("IMPASTO_UL_temporal_keys", "", settings, "temporal_keys", settings,
+                          "active_temporal_key_index", rows=3)
+        column = row.column(align=True)
+        column.operator("impasto.add_temporal_key", icon='ADD', text="")
+        column.operator("impasto.add_temporal_key", icon='PMARKER', text="").sentinel = True
+        column.operator("impasto.remove_temporal_key", icon='REMOVE', text="")
+
+
+classes += (IMPASTO_UL_temporal_keys, IMPASTO_PT_layer_temporal_keys)

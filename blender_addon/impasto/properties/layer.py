@@ -4,7 +4,7 @@ import math
 
 import bpy
 
-from ..animation.properties import IMPASTO_PG_configuration_key
+from ..animation.properties import IMPASTO_PG_configuration_key, IMPASTO_PG_temporal_key
 
 
 class IMPASTO_PG_brush(bpy.types.PropertyGroup):
@@ -90,6 +90,13 @@ class IMPASTO_PG_layer(bpy.types.PropertyGroup):
         description="Opacity and position keys of this layer in the scene's configuration space",
     )
     active_configuration_key_index: bpy.props.IntProperty(name="Active Key", default=0, min=0)
+    temporal_keys: bpy.props.CollectionProperty(
+        type=IMPASTO_PG_temporal_key, name="Temporal Keys",
+        description="Keys of this layer on the timeline, with sentinels (override the "
+                    "configuration keys where they apply)",
+    )
+    active_temporal_key_index: bpy.props.IntProperty(name="Active Temporal Key", default=0,
+                                                     min=0)
     brushes: bpy.props.CollectionProperty(type=IMPASTO_PG_brush, name="Brushes")
     active_brush_index: bpy.props.IntProperty(name="Active Brush", default=0, min=0)
     stroke_settings: bpy.props.PointerProperty(
