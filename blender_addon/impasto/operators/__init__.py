@@ -2,7 +2,7 @@
 import bpy
 
 from . import layer
-from ..animation import operators as animation
+from ..animation import operators as animation, pose_space
 
 classes = (
     layer.IMPASTO_OT_new_stroke_layer,
@@ -12,4 +12,15 @@ classes = (
 ) + animation.classes
 
 # Blender's helper: registers in order, unregisters in reverse.
-register, unregister = bpy.utils.register_classes_factory(classes)
+register_classes, unregister_classes = bpy.utils.register_classes_factory(classes)
+
+
+def register():
+    register_classes()
+    # The pose-space drivers' function in bpy.app.driver_namespace (animation/pose_space.py).
+    pose_space.register()
+
+
+def unregister():
+    pose_space.unregister()
+    unregister_classes()
