@@ -88,3 +88,20 @@ def test_bad_pose_space_input(scene):
         pose_space.add_driver(proxy.data.shape_keys, PATH, scene)
     with pytest.raises(ValueError, match="no pose-space driver"):
         pose_space.add_key(proxy.data.shape_keys, PATH, 1.0)
+
+
+def test_operators_add_a_driver_and_keys(scene):
+    proxy = cylinder_proxy(scene)
+    armature = two_bone_rig(scene, proxy)
+    proxy.shape_key_add(name="Basis")
+    proxy.shape_key_add(name="Corrective")
+    armature.pose.bones["upper"].rotation_mode = 'XYZ'
+    configuration.add_dimension(scene, armature, 'pose.bones["upper"].rotation_euler[0]')
+    names = dict(id_type='KEY', id_name=proxy.data.shape_keys.name, data_path=PATH)
+    assert bpy.ops.impasto.add_pose_space_driver(**names) == {'FINISHED'}
+    assert bpy.ops.impasto.key_pose_space_value(value=0.0, **names) == {'FINISHED'}
+    armature.pose.bones["upper"].rotation_euler[0] = 1.0
+    bpy.context.view_layer.update()
+    assert bpy.ops.impasto.key_pose_space_value(value=0.8, **names) == {'FINISHED'}
+    assert driven_value(proxy, armature, 1.0) == pytest.approx(0.8, abs=1e-6)
+    assert 0.0 < driven_value(proxy, armature, 0.5) < 0.8

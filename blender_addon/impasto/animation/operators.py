@@ -2,7 +2,7 @@
 import bpy
 
 from ..export.strokes import is_stroke_layer
-from . import configuration, skinning, temporal
+from . import configuration, pose_space, skinning, temporal
 
 
 class IMPASTO_OT_rebind_to_proxy(bpy.types.Operator):
@@ -218,3 +218,62 @@ class IMPASTO_OT_remove_temporal_key(_LayerKeyOperator, bpy.types.Operator):
 
 
 classes += (IMPASTO_OT_add_temporal_key, IMPASTO_OT_remove_temporal_key)
+
+
+_ID_TYPES = [('OBJECT', "Object", ""), ('KEY', "Shape Keys", ""), ('MESH', "Mesh", ""),
+             ('MATERIAL', "Material", ""), ('ARMATURE', "Armature", ""), ('SCENE', "Scene", "")]
+_ID_COLLECTIONS = {'OBJECT': "objects", 'KEY': "shape_keys", 'MESH': "meshes",
+                   'MATERIAL': "materials", 'ARMATURE': "armatures", 'SCENE': "scenes"}
+
+
+class _PoseSpaceOperator:
+    id_type: bpy.props.EnumProperty(name="ID Type", items=_ID_TYPES, default='KEY')
+    id_name: bpy.props.StringProperty(name="ID", description="Name of the driven data-block")
+    data_path: bpy.props.StringProperty(
+        name="Data Path", description="Path of the driven float, e.g. "
+                                      "key_blocks[\"Corrective\"].value")
+    index: bpy.props.IntProperty(name="Index", default=-1, min=-1,
+                                 description="Array element, -1 for a single value")
+
+    def driven_id(self):
+        collection = getattr(bpy.data, _ID_COLLECTIONS[self.id_type])
+        if self.id_name not in collection:
+            raise ValueError(f"there is no {self.id_type.lower()} '{self.id_name}'")
+        return collection[self.id_name]
+
+    def invoke(self, context, event):
+        return context.window_manager.invoke_props_dialog(self, width=400)
+
+
+class IMPASTO_OT_add_pose_space_driver(_PoseSpaceOperator, bpy.types.Operator):
+    """Drive a float property from the scene's configuration space by impasto's pose-space interpolation (keys added with Key Pose-Space Value)"""
+    bl_idname = "impasto.add_pose_space_driver"
+    bl_label = "Add Pose-Space Driver"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    def execute(self, context):
+        try:
+            pose_space.add_driver(self.driven_id(), self.data_path, context.scene, self.index)
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        return {'FINISHED'}
+
+
+class IMPASTO_OT_key_pose_space_value(_PoseSpaceOperator, bpy.types.Operator):
+    """Key a value of a pose-space driven property at the current configuration"""
+    bl_idname = "impasto.key_pose_space_value"
+    bl_label = "Key Pose-Space Value"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    value: bpy.props.FloatProperty(name="Value", default=1.0)
+
+    def execute(self, context):
+        try:
+            count = pose_space.add_key(self.driven_id(), self.data_path, self.value, self.index)
+        except ValueError as error:
+            return _scene_op_error(self, error)
+        self.report({'INFO'}, f"{count} pose-space key(s)")
+        return {'FINISHED'}
+
+
+classes += (IMPASTO_OT_add_pose_space_driver, IMPASTO_OT_key_pose_space_value)
