@@ -290,3 +290,14 @@ def test_undo_restores_the_binding(scene):
     after = layer_mesh.read_skin_binding(bpy.data.objects["Posed"].data)
     assert np.array_equal(after[0], before[0]) and np.array_equal(after[1], before[1])
     assert after[2] == before[2]
+
+
+def test_a_proxy_hidden_from_rendering_is_a_clear_render_error(scene, tmp_path):
+    proxy = cylinder_proxy(scene, name="Body")
+    layer = api.new_stroke_layer("Freckles", proxy=proxy)
+    api.add_strokes(layer, [ring_points(0.6, [0.0, 0.1], [0.0, 1.0])], radius=0.02)
+    proxy.hide_render = True
+    add_camera(scene)
+    scene.render.filepath = str(tmp_path / "error.exr")
+    with pytest.raises(RuntimeError, match="proxy 'Body' is disabled in rendering"):
+        bpy.ops.render.render(write_still=True)

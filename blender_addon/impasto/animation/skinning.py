@@ -71,6 +71,13 @@ def rest_proxy(proxy):
 def posed_vertices(proxy, depsgraph):
     """(V,3) float64 vertices of the proxy's evaluated mesh in `depsgraph` (object space)."""
     proxy_evaluated = proxy.evaluated_get(depsgraph)
+    hidden = proxy.hide_render if depsgraph.mode == 'RENDER' else proxy.hide_viewport
+    if hidden or not proxy_evaluated.is_evaluated:
+        # The depsgraph keeps such a proxy for its transform only: its mesh stays at rest.
+        what = "rendering" if depsgraph.mode == 'RENDER' else "viewports"
+        raise ValueError(f"proxy '{proxy.name}' is disabled in {what}, so Blender does not "
+                         f"evaluate its deformation: enable it (the impasto engine never draws "
+                         "proxies; hide it in the viewport with the eye icon instead)")
     mesh = proxy_evaluated.to_mesh()
     try:
         vertices = np.empty(len(mesh.vertices) * 3, np.float64)
