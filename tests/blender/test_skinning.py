@@ -301,3 +301,26 @@ def test_a_proxy_hidden_from_rendering_is_a_clear_render_error(scene, tmp_path):
     scene.render.filepath = str(tmp_path / "error.exr")
     with pytest.raises(RuntimeError, match="proxy 'Body' is disabled in rendering"):
         bpy.ops.render.render(write_still=True)
+
+
+def test_a_proxy_whose_vertex_count_changed_since_binding_is_bound_again_at_rest(scene):
+    proxy = cylinder_proxy(scene)
+    layer = api.new_stroke_layer(proxy=proxy)
+    api.add_strokes(layer, [ring_points(0.7, [-0.5, 0.0, 0.5], [0.3, 2.0])], radius=0.02)
+    old_count = layer_mesh.read_skin_binding(layer.data)[2]
+    # Edit the proxy's mesh: one more ring of vertices would do; a loose vertex is simplest.
+    proxy.data.vertices.add(1)
+    proxy.data.vertices[-1].co = (5.0, 5.0, 5.0)
+    proxy.data.update()
+    assert len(proxy.data.vertices) == old_count + 1
+    stored = api.read_strokes(layer)["position"].astype(np.float64)
+    np.testing.assert_allclose(world_points(layer), stored, atol=1e-5)
+    proxy.shape_key_add(name="Basis")
+    lifted = proxy.shape_key_add(name="Lift", from_mix=False)
+    lifted.data.foreach_set("co", (np.array([v.co for v in proxy.data.vertices]) + (0, 0, 1))
+                            .astype(np.float32).ravel())
+    lifted.value = 1.0
+    np.testing.assert_allclose(world_points(layer), stored + (0, 0, 1), atol=1e-5)
+    # Painting again stores a binding to the new mesh.
+    api.add_strokes(layer, [ring_points(0.7, [0.2], [1.0])], radius=0.02)
+    assert layer_mesh.read_skin_binding(layer.data)[2] == old_count + 1
