@@ -216,9 +216,15 @@ def keyed_rest_positions(layer, mesh, positions, vertex_order, frame_configurati
     if not keys:
         return positions
     weights = slot_weights(layer, keys, frame_configuration)
-    slots = np.stack([read_offsets(mesh, key)[vertex_order] for key in keys] +
-                     [np.zeros((len(vertex_order), 3), np.float32)])
-    offsets = core_module.require().blend_keyed_points(weights, np.ascontiguousarray(slots))
+    # sum_k w_k offset_k over the keys that count at this configuration (most weights are
+    # zero away from a key; the last slot, the unkeyed value, has zero offsets).
+    used = [slot for slot in np.flatnonzero(weights[:-1])]
+    if not used:
+        return positions
+    slots = np.stack([read_offsets(mesh, keys[slot]) for slot in used])
+    offsets = core_module.require().blend_keyed_points(weights[used], slots)
+    if not np.array_equal(vertex_order, np.arange(len(vertex_order))):
+        offsets = offsets[vertex_order]
     return (positions + offsets).astype(np.float32)
 
 

@@ -22,6 +22,7 @@ _BOUND_TOLERANCE = 1e-3
 # (mesh pointer, vertex count, triangle count) -> (hash of the arrays, SkinningProxy)
 _rest_proxy_cache = {}
 _REST_CACHE_SIZE = 16
+_IDENTITY = np.eye(4)
 
 
 def layer_proxy(layer):
@@ -106,7 +107,7 @@ def proxy_from_layer(layer, proxy, depsgraph):
 
 
 def _transform(matrix, points):
-    if np.allclose(matrix, np.eye(4), rtol=0.0, atol=1e-12):
+    if np.abs(matrix - _IDENTITY).max() <= 1e-12:
         return np.asarray(points, np.float32)
     return (np.asarray(points, np.float64) @ matrix[:3, :3].T + matrix[:3, 3]).astype(np.float32)
 
