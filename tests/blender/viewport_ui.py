@@ -120,6 +120,7 @@ class Steps:
         finish(0, f"strokes drawn (red, green px: {self.shown}), gone when off ({hidden})")
 
 
-bpy.context.preferences.view.show_splash = False  # the splash would cover the view
-build_scene()
-bpy.app.timers.register(Steps(), first_interval=1.0)
+if __name__ == "__main__":  # viewport_skinning_ui.py imports the helpers above
+    bpy.context.preferences.view.show_splash = False  # the splash would cover the view
+    build_scene()
+    bpy.app.timers.register(Steps(), first_interval=1.0)
