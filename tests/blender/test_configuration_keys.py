@@ -216,3 +216,28 @@ def test_undo_restores_keys_and_their_positions(scene):
     after = evaluate(layer)
     assert after[0] == before[0]
     np.testing.assert_array_equal(after[1], before[1])
+
+
+def test_an_animated_configuration_drives_a_rendered_sequence(scene, tmp_path):
+    from helpers import read_image
+    add_camera(scene)
+    control = control_object(scene)
+    configuration.add_dimension(scene, control, "location[0]")
+    layer = api.new_stroke_layer(collection=scene.collection)
+    api.add_strokes(layer, random_strokes(np.random.default_rng(10), 20), radius=0.08)
+    configuration.key_configuration(layer, scene, opacity=0.0)
+    control.location.x = 1.0
+    configuration.key_configuration(layer, scene, opacity=1.0)
+    for frame, x in ((1, 0.0), (3, 1.0)):
+        control.location.x = x
+        control.keyframe_insert("location", index=0, frame=frame)
+    scene.frame_start, scene.frame_end = 1, 3
+    scene.render.image_settings.file_format = 'OPEN_EXR'
+    scene.render.filepath = str(tmp_path / "keyed_####")
+    bpy.ops.render.render(animation=True)
+    first, last = (read_image(str(tmp_path / f"keyed_{n:04d}.exr")) for n in (1, 3))
+    assert first[..., 3].max() < 1e-6 and last[..., 3].max() > 0.5
+    # A control disabled in renders is not animated there: a clear error, not stale values.
+    control.hide_render = True
+    with pytest.raises(RuntimeError, match="'Control' is disabled in rendering"):
+        bpy.ops.render.render(animation=True)

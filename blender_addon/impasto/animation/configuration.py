@@ -48,7 +48,15 @@ def dimension_value(dimension, index, scene, depsgraph=None):
     given). ValueError naming the dimension when it does not resolve to a number."""
     owner = dimension.target if dimension.target is not None else scene
     if depsgraph is not None and dimension.target is not None:
-        owner = dimension.target.evaluated_get(depsgraph)
+        target = dimension.target
+        disabled = target.hide_render if depsgraph.mode == 'RENDER' else target.hide_viewport
+        owner = target.evaluated_get(depsgraph)
+        if disabled or not owner.is_evaluated:
+            # The depsgraph then does not animate it: its value would stay stale.
+            what = "rendering" if depsgraph.mode == 'RENDER' else "viewports"
+            raise ValueError(f"{_describe(dimension, index)}: '{target.name}' is disabled in "
+                             f"{what}, so Blender does not animate it there: enable it (the "
+                             "impasto engine draws only stroke layers)")
     if not dimension.data_path:
         raise ValueError(f"{_describe(dimension, index)} has no data path")
     try:
