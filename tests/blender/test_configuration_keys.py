@@ -237,6 +237,12 @@ def test_an_animated_configuration_drives_a_rendered_sequence(scene, tmp_path):
     bpy.ops.render.render(animation=True)
     first, last = (read_image(str(tmp_path / f"keyed_{n:04d}.exr")) for n in (1, 3))
     assert first[..., 3].max() < 1e-6 and last[..., 3].max() > 0.5
+    # Any frame rendered alone equals the same frame of the sequence.
+    in_sequence = read_image(str(tmp_path / "keyed_0002.exr"))
+    scene.frame_set(2)
+    alone = render_to(scene, str(tmp_path / "alone.exr"))
+    assert 0.05 < alone[..., 3].max() < last[..., 3].max()
+    np.testing.assert_array_equal(alone, in_sequence)
     # A control disabled in renders is not animated there: a clear error, not stale values.
     control.hide_render = True
     with pytest.raises(RuntimeError, match="'Control' is disabled in rendering"):
