@@ -31,6 +31,12 @@ from impasto.paint.operators import embed
 
 WIDTH, HEIGHT = 960, 720
 LENS_MM = 65.0
+HAIR_END_LEVELS = (0.1, 0.15)   # Hair strokes go from level 0 to a level in this range
+BEARD_END_LEVELS = (0.03, 0.07)  # Feather strokes likewise
+MIN_FACING = 0.12  # dabs start where the surface faces the view at least this much (cosine)
+# Hair roots face the view more: a root's ray that grazes the scalp may miss level 0 (sphere
+# tracing gives up), and a strand with a free root loops off the head.
+MIN_HAIR_FACING = 0.35
 DEFAULT_STROKES = 14500
 LIGHT_DIRECTION = np.array((-0.5, -0.6, 0.62)) / np.linalg.norm((-0.5, -0.6, 0.62))
 SKIN_LIT = np.array((0.85, 0.42, 0.24))
@@ -159,14 +165,19 @@ def surface_samples(field, triangles, count, rng):
 
 
 def visible(field, eye, points, normals):
-    """Facing factor (0 where hidden or back-facing) of surface points seen from `eye`."""
+    """Facing factor (0 where hidden or back-facing) of surface points seen from `eye`. Only
+    front-facing points are traced, from the head's bounding sphere on."""
     offset = points - eye
     distance = np.linalg.norm(offset, axis=1)
     direction = offset / distance[:, None]
-    hit = np.asarray(field.sphere_trace(np.repeat(eye[None], len(points), 0), direction,
-                                        t_max=2.0 * distance.max(), tolerance=1e-5))
     facing = -np.einsum("ij,ij->i", normals, direction)
-    seen = np.isfinite(hit) & (np.abs(hit - distance) < 0.02)
+    front = np.flatnonzero(facing > 0.05)
+    start = max(0.0, float(np.linalg.norm(eye)) - 1.8)
+    hit = np.asarray(field.sphere_trace(np.repeat(eye[None], len(front), 0), direction[front],
+                                        t_min=start, t_max=2.0 * distance.max(),
+                                        tolerance=1e-4, max_steps=128))
+    seen = np.zeros(len(points), bool)
+    seen[front] = np.isfinite(hit) & (np.abs(hit - distance[front]) < 0.02)
     return np.where(seen, facing, 0.0)
 
 
@@ -298,18 +309,30 @@ class Session:
             items.clear()
 
 
+def evenly_spaced(points, spacing):
+    """The polyline resampled at about `spacing` along its length. The sculpted canvas's
+    Lipschitz bound grows with |K_(i+1) - K_i| / segment length, so the very short segments
+    refinement can leave would make sphere tracing crawl; even spacing keeps the bound low."""
+    lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    arc = np.concatenate(([0.0], np.cumsum(lengths)))
+    samples = np.linspace(0.0, arc[-1], max(2, int(math.ceil(arc[-1] / spacing)) + 1))
+    return np.stack([np.interp(samples, arc, points[:, k]) for k in range(3)], axis=1)
+
+
 def sculpt_nose(proxy, field, front_camera, depsgraph):
     """The one sculpted feature: a Sculpt Outward stroke painted down the middle of the face
     in the front view, from the brow to the tip (bridge narrow, tip wide)."""
     settings = types.SimpleNamespace(level=0.0, offset_mode='NONE', offset_amplitude=0.0,
                                      level_start=0.0, level_end=0.1)
-    for top, bottom, radius, strength in (((0.0, -1.0, 0.10), (0.0, -1.0, -0.22), 0.09, 0.55),
-                                          ((0.0, -1.0, -0.16), (0.0, -1.0, -0.28), 0.12, 0.6)):
+    # Moderate strengths on wide radii: K = d R / C(d R, R) grows without bound as d -> 1, and
+    # with it the Lipschitz bound that sphere tracing (so every later stroke) steps by.
+    for top, bottom, radius, strength in (((0.0, -1.0, 0.10), (0.0, -1.0, -0.20), 0.17, 0.4),
+                                          ((0.0, -1.0, -0.14), (0.0, -1.0, -0.25), 0.21, 0.45)):
         ends = np.asarray(front_camera.project(np.array((top, bottom))))[:, :2]
         pixels = ends[0] + np.outer(np.linspace(0.0, 1.0, 8), ends[1] - ends[0])
         strokes = embed('SCULPT_OUT', field, front_camera, pixels, np.ones(len(pixels)),
                         settings, 1.0, 0)
-        points = np.concatenate([s["position"] for s in strokes])
+        points = evenly_spaced(np.concatenate([s["position"] for s in strokes]), 0.4 * radius)
         canvas_cache.add_sculpt_stroke(proxy, points, radius, strength, True)
     return canvas_cache.canvas_field(proxy, depsgraph)
 
@@ -328,8 +351,8 @@ def paint_view(session, name, camera, eye, points, normals, colors, shade, plan,
     level_set = types.SimpleNamespace(level=0.0, offset_mode='PER_STROKE',
                                       offset_amplitude=0.012, level_start=0.0, level_end=0.1)
 
-    def pick(weight, count):
-        weight = np.where(facing > 0.12, weight, 0.0)
+    def pick(weight, count, min_facing=MIN_FACING):
+        weight = np.where(facing > min_facing, weight, 0.0)
         if count == 0 or weight.sum() == 0:
             return np.zeros(0, np.int64)
         return rng.choice(len(points), count, p=weight / weight.sum())
@@ -367,7 +390,7 @@ def paint_view(session, name, camera, eye, points, normals, colors, shade, plan,
 
     # Hair: strands starting on the scalp and flowing down and back, leaving the surface.
     gravity = np.array((0.0, 0.35, -1.0))
-    for i in pick(hair, hair_count):
+    for i in pick(hair, hair_count, MIN_HAIR_FACING):
         flow_direction = gravity - (gravity @ normals[i]) * normals[i] + rng.normal(0, 0.3, 3)
         flow_direction -= (flow_direction @ normals[i]) * normals[i]
         flow_direction /= np.linalg.norm(flow_direction)
@@ -377,7 +400,7 @@ def paint_view(session, name, camera, eye, points, normals, colors, shade, plan,
                           flow_direction, length, world_per_px[i], rng.normal(0.0, 5.0), rng,
                           count)
         settings = types.SimpleNamespace(level=0.0, offset_mode='NONE', offset_amplitude=0.0,
-                                         level_start=0.0, level_end=rng.uniform(0.1, 0.15))
+                                         level_start=0.0, level_end=rng.uniform(*HAIR_END_LEVELS))
         shade_factor = 0.6 + 0.6 * shade[i]
         look = {"color": np.clip(HAIR_COLORS[rng.integers(0, 3)] * shade_factor *
                                  rng.uniform(0.8, 1.2), 0, 1),
@@ -396,7 +419,7 @@ def paint_view(session, name, camera, eye, points, normals, colors, shade, plan,
         pixels = dab_path(camera, points[i] + 0.5 * length * world_per_px[i] * down, down,
                           length, world_per_px[i], rng.normal(0.0, 2.0), rng, count)
         settings = types.SimpleNamespace(level=0.0, offset_mode='NONE', offset_amplitude=0.0,
-                                         level_start=0.0, level_end=rng.uniform(0.03, 0.07))
+                                         level_start=0.0, level_end=rng.uniform(*BEARD_END_LEVELS))
         shade_factor = 0.6 + 0.6 * shade[i]
         look = {"color": np.clip(BEARD_COLORS[rng.integers(0, 3)] * shade_factor *
                                  rng.uniform(0.8, 1.2), 0, 1),
@@ -440,7 +463,7 @@ def main(argv=None):
     field = canvas_cache.canvas_field(proxy, depsgraph)
     field = sculpt_nose(proxy, field, core_cameras["front"], depsgraph)
     _, triangles = canvas_cache.proxy_arrays(proxy, depsgraph)
-    points, normals = surface_samples(field, triangles, 60000, rng)
+    points, normals = surface_samples(field, triangles, 40000, rng)
     colors, shade = skin_colors(points, normals, rng)
 
     layers = {name: api.new_stroke_layer(title, proxy=proxy)
