@@ -395,7 +395,7 @@ def paint_view(session, name, camera, eye, points, normals, colors, shade, plan,
         flow_direction -= (flow_direction @ normals[i]) * normals[i]
         flow_direction /= np.linalg.norm(flow_direction)
         count = int(rng.integers(8, 13))
-        length = rng.uniform(20, 40)
+        length = rng.uniform(30, 55)
         pixels = dab_path(camera, points[i] + 0.5 * length * world_per_px[i] * flow_direction,
                           flow_direction, length, world_per_px[i], rng.normal(0.0, 5.0), rng,
                           count)
@@ -415,7 +415,7 @@ def paint_view(session, name, camera, eye, points, normals, colors, shade, plan,
         down -= (down @ normals[i]) * normals[i]
         down /= np.linalg.norm(down)
         count = int(rng.integers(6, 10))
-        length = rng.uniform(15, 30)
+        length = rng.uniform(20, 35)
         pixels = dab_path(camera, points[i] + 0.5 * length * world_per_px[i] * down, down,
                           length, world_per_px[i], rng.normal(0.0, 2.0), rng, count)
         settings = types.SimpleNamespace(level=0.0, offset_mode='NONE', offset_amplitude=0.0,
