@@ -8,13 +8,14 @@ namespace impasto {
 
 LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double level,
                           const TraceSettings& settings) {
-  const double lipschitz = field.lipschitz_bound();
   LevelTrace trace;
   trace.closest_t = ray.t_near;
   trace.closest_distance = INFINITY;
   double t = ray.t_near;
   for (int step = 0; step < settings.max_steps && t <= ray.t_far; ++step) {
-    const double distance = std::abs(field.value(ray.at(t)) - level);
+    const Vec3 x = ray.at(t);
+    const double value = field.value(x);
+    const double distance = std::abs(value - level);
     ++trace.queries;
     if (!std::isfinite(distance)) break;
     if (distance < trace.closest_distance) trace.closest_distance = distance, trace.closest_t = t;
@@ -23,8 +24,9 @@ LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double l
       trace.t = t;
       return trace;
     }
-    // |f - level| / L is the radius of a ball around the point that the level set cannot enter.
-    t += distance / lipschitz;
+    // A ball around the point that the level set cannot enter: |f - level| / L, or larger
+    // where the field knows it is gentle (a sculpted canvas away from its sculpt strokes).
+    t += field.level_set_clearance(x, value, level);
   }
   trace.t = trace.closest_t;
   return trace;
