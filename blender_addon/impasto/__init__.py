@@ -18,10 +18,11 @@ bl_info = {
     "category": "Render",
 }
 
-from . import core_module, properties, operators, engine, ui, draw, paint  # noqa: E402
+from . import core_module, properties, operators, engine, ui, draw, paint, motion  # noqa: E402
 
 # Registered in this order, unregistered in reverse.
-_packages = (properties, operators, engine, ui, draw, paint)
+# motion last: its render panel is a child of the ui package's impasto panel.
+_packages = (properties, operators, engine, ui, draw, paint, motion)
 
 
 def register():

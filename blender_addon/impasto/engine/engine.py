@@ -16,6 +16,8 @@ from .. import core_module
 from ..export import camera as camera_export
 from ..export import brushes as brush_export
 from ..export import strokes as stroke_export
+from ..motion import export as motion_export
+from ..motion import programmable
 
 # Seconds between two progress reports and checks for Esc during the tiles.
 PROGRESS_INTERVAL_S = 0.05
@@ -89,8 +91,15 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
         camera = camera_export.camera_from_object(camera_object, render)
         background = background_color(scene)
 
+        # Motion objects first: sampling their meshes over time moves the frame (restored).
+        motion_objects = self._export_motion_objects(depsgraph, scene, camera)
+
         self.update_stats("", "impasto: gathering strokes")
         gathered = stroke_export.gather_strokes(depsgraph)
+        if motion_objects:
+            self._render_with_motion(scene, camera, (x0, y0, width, height), background,
+                                     gathered, motion_objects)
+            return
         if gathered.stroke_count == 0:
             combined = np.empty((height, width, 4), np.float32)
             combined[:] = background
@@ -142,6 +151,108 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
             os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
             renderer.write_deep_exr(path)
             self.report({'INFO'}, f"impasto: deep EXR written to {path}")
+
+    def _export_motion_objects(self, depsgraph, scene, camera):
+        """The frame's motion objects (motion.export); an object that cannot be rendered is
+        reported and left out, and the render goes on."""
+        motion_export.last_render_problems.clear()
+
+        def report(message):
+            self._report_motion_problem(f"{message}; rendered without it")
+
+        if not any(motion_export.has_motion_effects(instance.object)
+                   for instance in depsgraph.object_instances):
+            return []
+        self.update_stats("", "impasto: sampling motion objects over time")
+        return motion_export.export_motion_objects(
+            depsgraph, scene, motion_export.engine_time_setter(self, depsgraph), camera,
+            report=report)
+
+    def _report_motion_problem(self, message):
+        motion_export.last_render_problems.append(message)
+        self.report({'WARNING'}, f"impasto: {message}")
+
+    def _render_with_motion(self, scene, camera, window, background, gathered, motion_objects):
+        """Strokes (if any) and motion effects in one frame, merged per pixel front to back
+        (core/render/frame_merge.h): every stroke fragment with deep samples (Mixed Order or
+        Depth Only, opaque layers), else the painting as one layer at its depth."""
+        impasto = core_module.require()
+        x0, y0, width, height = window
+        settings = scene.impasto
+        motion_settings = scene.impasto_motion
+        rays_per_pixel = int(motion_settings.rays_per_pixel)
+        motion = impasto.MotionRenderer(
+            camera, [m.core_object for m in motion_objects],
+            impasto.MotionRenderSettings(
+                trace_time_step=motion_export.trace_time_step(motion_settings, motion_objects),
+                rays_per_pixel=rays_per_pixel),
+            window=window)
+        strokes, deep_samples, write_deep = None, False, False
+        started = time.monotonic()
+        if gathered.stroke_count > 0:
+            deep_samples = deep_output_problem(settings, gathered.strokes) is None
+            write_deep = settings.use_deep_output and deep_samples
+            strokes = impasto.FrameRenderer(
+                camera, gathered.strokes, gathered.brushes,
+                canvas_texture=brush_export.canvas_texture(settings),
+                settings=impasto.RenderSettings(
+                    method=settings.method,
+                    depth_offset_per_stroke=settings.depth_offset_per_stroke,
+                    paint_order_window=settings.paint_order_window,
+                    paint_order_window_growth=settings.paint_order_window_growth,
+                    smoothing=settings.smoothing,
+                    fragment_memory_budget=settings.fragment_memory_budget_mib << 20,
+                    tile_size=settings.tile_size, background=(0.0, 0.0, 0.0, 0.0),
+                    deep_samples=deep_samples),
+                window=window)
+
+            def stroke_progress(tiles_done, tile_count):
+                self.update_stats("", f"impasto: {strokes.stroke_count} strokes / "
+                                      f"{strokes.splat_count} splats / tile {tiles_done} of "
+                                      f"{tile_count}")
+                self.update_progress(0.5 * tiles_done / tile_count)
+                return not self.test_break()
+
+            if not strokes.render(stroke_progress, PROGRESS_INTERVAL_S):
+                self.update_stats("", "impasto: render cancelled")
+                combined = np.asarray(strokes.combined())
+                combined += (1.0 - combined[..., 3:4]) * np.asarray(background, np.float32)
+                self._write_result(scene, width, height, combined, np.asarray(strokes.depth()))
+                return
+        merged = impasto.MergedFrameRenderer(motion, strokes, deep_samples=deep_samples,
+                                             rays_per_pixel=rays_per_pixel, background=background)
+        first = 0.5 if strokes is not None else 0.0
+        frame = motion_export.current_time(scene)
+        python_effects = [
+            programmable.PythonEffect(k, m.name, index, effect, frame, m.shading)
+            for k, m in enumerate(motion_objects) for index, effect in m.python_effects]
+        if python_effects:
+            self.update_stats("", "impasto: Python motion effects")
+            if not programmable.run_python_effects(
+                    motion, merged, window, python_effects,
+                    lambda message: self._report_motion_problem(message),
+                    keep_going=lambda: not self.test_break()):
+                self.update_stats("", "impasto: render cancelled")
+                return
+
+        def motion_progress(tiles_done, tile_count):
+            self.update_stats("", f"impasto: {len(motion_objects)} motion object(s) / tile "
+                                  f"{tiles_done} of {tile_count}")
+            self.update_progress(first + (1.0 - first) * tiles_done / tile_count)
+            return not self.test_break()
+
+        finished = merged.render(motion_progress, PROGRESS_INTERVAL_S)
+        self.update_stats("", "impasto: render cancelled" if not finished else
+                          f"impasto: {len(motion_objects)} motion object(s)"
+                          f" ({motion.memory_bytes / 2 ** 20:.1f} MiB) in "
+                          f"{time.monotonic() - started:.2f} s")
+        self._write_result(scene, width, height, np.asarray(merged.combined()),
+                           np.asarray(merged.depth()))
+        if finished and write_deep:
+            path = deep_output_path(settings.deep_output_path, scene.frame_current)
+            os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+            strokes.write_deep_exr(path)
+            self.report({'INFO'}, f"impasto: deep EXR of the strokes written to {path}")
 
     def _write_result(self, scene, width, height, combined, depth):
         # The result covers the render window; Blender places it in the full frame (border
