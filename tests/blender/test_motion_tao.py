@@ -122,7 +122,7 @@ def test_uvs_base_colour_texture_and_lights(scene):
                                                np.zeros(3)), key=lambda light: not light[0])
     directional, direction, rgb = lights[0]
     assert directional and direction == pytest.approx((0.0, -1.0, 0.0), abs=1e-6)
-    assert rgb == pytest.approx((3.0, 3.0, 3.0))
+    assert rgb == pytest.approx((3.0 / math.pi,) * 3)  # Cycles: a sun of strength S gives S / pi
     directional, position, rgb = lights[1]
     assert not directional and position == pytest.approx((0.0, -2.0, 0.0))
     assert rgb[0] == pytest.approx(100.0 / (4 * math.pi ** 2 * 4.0))

@@ -239,18 +239,18 @@ def image_texture(image):
 
 
 def base_color(obj):
-    """(rgb, texture or None): the Principled BSDF base colour of the object's first material
-    (its value, or an Image Texture linked to it), else the material's viewport colour, else 0.8
-    grey."""
+    """(rgb, texture or None): the base colour of the first Principled (or Diffuse) BSDF of the
+    object's first material (its value, or an Image Texture linked to it), else the material's
+    viewport colour, else 0.8 grey."""
     material = obj.active_material if obj.active_material is not None else (
         obj.material_slots[0].material if obj.material_slots else None)
     if material is None:
         return (0.8, 0.8, 0.8), None
     if material.use_nodes and material.node_tree is not None:
         for node in material.node_tree.nodes:
-            if node.type != 'BSDF_PRINCIPLED':
+            if node.type not in {'BSDF_PRINCIPLED', 'BSDF_DIFFUSE'}:
                 continue
-            socket = node.inputs["Base Color"]
+            socket = node.inputs["Base Color" if node.type == 'BSDF_PRINCIPLED' else "Color"]
             if socket.is_linked:
                 source = socket.links[0].from_node
                 if source.type == 'TEX_IMAGE' and source.image is not None:
@@ -262,10 +262,12 @@ def base_color(obj):
 
 
 def scene_lights(depsgraph, target):
-    """Core light tuples (directional, vector, rgb) of the visible lights: a sun is directional
-    (towards the light, colour x strength); other lights are point lights at their position with
-    colour x power / (4 pi^2 d^2), d their distance to `target` (what a Cycles point light of
-    that power gives a white diffuse surface at d: the core has no falloff)."""
+    """Core light tuples (directional, vector, rgb) of the visible lights, scaled as Cycles
+    lights a diffuse surface (measured: a white plane facing a sun of strength 1 renders 1 / pi,
+    one 2 units from a 100 W point light 100 / (16 pi^2)): a sun is directional (towards the
+    light, colour x strength / pi); other lights are point lights at their position with
+    colour x power / (4 pi^2 d^2), d their distance to `target` (the core has no falloff). The
+    world colour as ambient matches Cycles' unoccluded uniform world light likewise."""
     lights = []
     for instance in depsgraph.object_instances:
         obj = instance.object
@@ -277,7 +279,7 @@ def scene_lights(depsgraph, target):
         if light.type == 'SUN':
             direction = matrix[:3, :3] @ np.array((0.0, 0.0, 1.0))
             direction /= np.linalg.norm(direction)
-            lights.append((True, tuple(direction), tuple(color * light.energy)))
+            lights.append((True, tuple(direction), tuple(color * light.energy / math.pi)))
         else:
             position = matrix[:3, 3]
             distance_sq = max(float(np.sum((position - target) ** 2)), 1e-8)
