@@ -122,3 +122,59 @@ def test_missing_seed_group_is_a_clear_error(scene):
     with pytest.raises(motion_export.MotionExportError, match="'Square': effect 1 .speed lines. "
                                                                "needs a vertex group"):
         motion_export.core_effects(square, 1.0)
+
+
+class RecordingLayout:
+    """A stand-in for UILayout that checks every property the panel draws exists."""
+
+    def __init__(self, drawn):
+        self.drawn = drawn
+
+    def prop(self, data, name, **kwargs):
+        assert hasattr(data, name), name
+        self.drawn.append(name)
+
+    def prop_search(self, data, name, search_data, search_name, **kwargs):
+        assert hasattr(data, name) and hasattr(search_data, search_name)
+        self.drawn.append(name)
+
+    def template_curve_mapping(self, data, name, **kwargs):
+        assert getattr(data, name) is not None
+        self.drawn.append("curve")
+
+    def template_list(self, list_type, list_id, data, name, active_data, active_name, **kwargs):
+        assert hasattr(data, name) and hasattr(active_data, active_name)
+        assert hasattr(bpy.types, list_type)
+
+    def operator(self, idname, **kwargs):
+        module, name = idname.split(".")
+        assert hasattr(getattr(bpy.ops, module), name), idname
+        return type("Properties", (), {})()
+
+    def operator_menu_enum(self, idname, property, **kwargs):
+        self.operator(idname)
+
+    def __getattr__(self, name):  # row(), column(), label(), separator(), flags...
+        if name in ("row", "column", "box", "split"):
+            return lambda *args, **kwargs: self
+        return lambda *args, **kwargs: None
+
+
+@pytest.mark.parametrize("kind", ('INSTANT_RENDER', 'MOTION_BLUR', 'SPEED_LINES', 'STROBOSCOPIC',
+                                  'PYTHON'))
+def test_panels_draw_every_kind(scene, kind):
+    square = active_square(scene)
+    bpy.ops.impasto.motion_effect_add(kind=kind)
+    drawn = []
+
+    class Context:
+        object = square
+        engine = 'IMPASTO'
+
+    panel = type("Panel", (), {"layout": RecordingLayout(drawn)})()
+    motion_ui.IMPASTO_PT_motion_effects.draw(panel, Context)
+    assert "frame_begin" in drawn and "sampling" in drawn
+    assert ("curve" in drawn) == (kind == 'MOTION_BLUR')
+    Context.scene = scene
+    motion_ui.IMPASTO_PT_motion_render.draw(panel, Context)
+    assert "rays_per_pixel" in drawn
