@@ -175,3 +175,21 @@ def test_proxies_without_effects_stay_unrendered(scene, tmp_path):
     moving_square(scene)
     pixels = render_to(scene, str(tmp_path / "proxy.exr"))
     assert np.all(pixels == 0.0)
+
+
+def test_border_render_of_motion_equals_the_crop_of_the_full_frame(scene, tmp_path):
+    add_camera(scene)
+    plain_world(scene)
+    square = moving_square(scene)
+    add_effect(square, 'MOTION_BLUR', frame_begin=-6.0, frame_end=0.0)
+    add_effect(square, 'INSTANT_RENDER')
+    wall_of_strokes(scene, y=0.5, half_width=0.2)
+    full = render_to(scene, str(tmp_path / "full.exr"))
+    render = scene.render
+    render.use_border = True
+    render.use_crop_to_border = True
+    render.border_min_x, render.border_max_x = 0.25, 0.75
+    render.border_min_y, render.border_max_y = 0.1, 0.6
+    border = render_to(scene, str(tmp_path / "border.exr"))
+    assert border.shape == (60, 80, 4)
+    np.testing.assert_allclose(border, full[12:72, 40:120], atol=1e-5)

@@ -394,10 +394,13 @@ def export_motion_objects(depsgraph, scene, set_time, camera, report=None):
             try:
                 object_time_range(obj, frame)
                 taos[obj.name] = build_tao(obj, set_time, frame)
-            except MotionExportError as error:
+            except (ValueError, RuntimeError) as error:  # MotionExportError, or from the core
+                message = str(error)
+                if not message.startswith("motion object"):
+                    message = f"motion object '{obj.name}': {message}"
                 if report is None:
-                    raise
-                report(str(error))
+                    raise MotionExportError(message) from None
+                report(message)
     finally:
         if objects:
             depsgraph = set_time(frame)
