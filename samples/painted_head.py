@@ -122,7 +122,8 @@ def make_proxy(scene):
     mesh.vertices.foreach_set("co", head_shape(unit).ravel())
     mesh.update()
     bpy.ops.object.shade_smooth()
-    proxy.hide_render = True
+    # The impasto engine never draws proxies; it must stay enabled for rendering so that the
+    # strokes can follow its (evaluated) deformation.
     proxy.display_type = 'WIRE'
     scene.impasto_paint.proxy = proxy
     return proxy
