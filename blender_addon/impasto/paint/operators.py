@@ -16,7 +16,32 @@ TOOLS = [('LEVEL_SET', "Level Set", "Paint on a level set of the proxy's distanc
          ('HAIR', "Hair", "Paint from one level to another, leaving the surface along its normal"),
          ('FEATHER', "Feather", "Paint from one level to another, leaving the surface tangentially"),
          ('SCULPT_OUT', "Sculpt Outward", "Push the canvas out along the stroke"),
-         ('SCULPT_IN', "Sculpt Inward", "Pull the canvas in along the stroke")]
+         ('SCULPT_IN', "Sculpt Inward", "Pull the canvas in along the stroke"),
+         ('SMUDGE', "Smudge", "Move the layer's strokes along the stroke, in a position key"),
+         ('EXPAND', "Expand", "Move the layer's strokes along the canvas normal, in a position key")]
+SHAPING_TOOLS = {'SMUDGE', 'EXPAND'}
+
+
+def shape_position_key(layer, scene, depsgraph, world_path, tool, radius, distance):
+    """Smudges or expands (§4.4.2) the active layer's active position key along `world_path`
+    (M,3), creating a position key at the current configuration when the active key is none.
+    Returns the key's index. ValueError with the reason when there is no configuration space."""
+    from ..animation import configuration, shaping, skinning
+    proxy = skinning.layer_proxy(layer)
+    inverse = np.linalg.inv(np.array(layer.matrix_world, np.float64))
+    local_path = (world_path @ inverse[:3, :3].T + inverse[:3, 3]).astype(np.float32)
+    if proxy is not None:
+        # Keys live in the rest pose: a path painted on the posed character goes back there.
+        local_path = skinning.rest_from_posed(layer, proxy, depsgraph, local_path)[0]
+    keys = layer.impasto.configuration_keys
+    index = layer.impasto.active_configuration_key_index
+    if not (0 <= index < len(keys) and keys[index].use_position):
+        positions = configuration.current_rest_positions(layer, scene, depsgraph)
+        configuration.key_configuration(layer, scene, positions=positions)
+        index = len(keys) - 1
+    shape = shaping.smudge_key if tool == 'SMUDGE' else shaping.expand_key
+    shape(layer, index, local_path, radius, distance)
+    return index
 
 
 def active_layer(context):
@@ -69,6 +94,9 @@ class IMPASTO_OT_paint_stroke(bpy.types.Operator):
             return {'CANCELLED'}
         self.layer = active_layer(context)
         sculpting = self.tool.startswith('SCULPT')
+        if self.tool in SHAPING_TOOLS and self.layer is None:
+            self.report({'ERROR'}, "impasto: make the stroke layer to shape active")
+            return {'CANCELLED'}
         if self.layer is None and not sculpting:
             self.report({'ERROR'}, "impasto: make a stroke layer active to paint into it "
                                    "(Add > impasto Stroke Layer)")
@@ -149,6 +177,16 @@ class IMPASTO_OT_paint_stroke(bpy.types.Operator):
                                            settings.sculpt_strength, self.tool == 'SCULPT_OUT')
             self.report({'INFO'}, f"impasto: sculpted '{self.proxy.name}' "
                                   f"({len(canvas_cache.sculpt_strokes(self.proxy))} sculpt strokes)")
+            return {'FINISHED'}
+        if self.tool in SHAPING_TOOLS:
+            strokes = embed('LEVEL_SET', self.field, self.camera, pixels, pressure, settings, 1.0, 0)
+            path = np.concatenate([s["position"] for s in strokes])
+            index = shape_position_key(self.layer, context.scene, context.evaluated_depsgraph_get(),
+                                       path, self.tool, settings.shaping_radius,
+                                       settings.shaping_distance)
+            key = self.layer.impasto.configuration_keys[index]
+            self.report({'INFO'}, f"impasto: {self.tool.lower()}ed position key '{key.name}' "
+                                  f"of '{self.layer.name}'")
             return {'FINISHED'}
         stroke_settings = self.layer.impasto.stroke_settings
         seed = int(np.random.default_rng().integers(0, 2**31))

@@ -36,6 +36,16 @@ class IMPASTO_PG_paint_settings(bpy.types.PropertyGroup):
         name="End Level", default=0.1, soft_min=-1.0, soft_max=1.0, subtype='DISTANCE',
         description="Level where Hair and Feather strokes end",
     )
+    shaping_radius: bpy.props.FloatProperty(
+        name="Shaping Radius", default=0.2, min=1e-4, soft_max=2.0, subtype='DISTANCE',
+        description="Points within this distance of a Smudge or Expand stroke move, with a "
+                    "smooth falloff (2r^3 - 3r^2 + 1)",
+    )
+    shaping_distance: bpy.props.FloatProperty(
+        name="Shaping Distance", default=0.05, soft_min=-0.5, soft_max=0.5, subtype='DISTANCE',
+        description="How far points on the stroke move: along the stroke (Smudge) or along "
+                    "the canvas normal, outward when positive (Expand)",
+    )
     sculpt_radius: bpy.props.FloatProperty(
         name="Sculpt Radius", default=0.15, min=1e-4, soft_max=2.0, subtype='DISTANCE',
         description="Radius R of a sculpt stroke's influence on the canvas",

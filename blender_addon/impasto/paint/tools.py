@@ -17,6 +17,11 @@ def draw_tool_settings(context, layout, tool_name, header):
     elif tool_name in {'HAIR', 'FEATHER'}:
         layout.prop(settings, "level_start")
         layout.prop(settings, "level_end")
+    elif tool_name in {'SMUDGE', 'EXPAND'}:
+        layout.prop(settings, "level", text="Path Level")
+        layout.prop(settings, "shaping_radius")
+        layout.prop(settings, "shaping_distance")
+        return
     else:
         layout.prop(settings, "sculpt_radius")
         layout.prop(settings, "sculpt_strength")
@@ -61,6 +66,10 @@ TOOL_CLASSES = (
               "ops.sculpt.border_hide"),
     make_tool('SCULPT_IN', "Sculpt Inward", "Pull the canvas in along a stroke",
               "ops.sculpt.border_mask"),
+    make_tool('SMUDGE', "Smudge", "Drag the layer's strokes along a stroke, as a position key "
+              "at the current configuration", "ops.gpencil.sculpt_smooth"),
+    make_tool('EXPAND', "Expand", "Push the layer's strokes out along the canvas normal, as a "
+              "position key at the current configuration", "ops.gpencil.sculpt_thickness"),
 )
 
 
