@@ -199,6 +199,9 @@ def main():
     bpy.context.view_layer.update()
 
     layer = api.new_stroke_layer("Head strokes", proxy=proxy)
+    # The proxy is not rigged, and its Subdivision modifier changes its vertex count: the
+    # strokes follow its object transform only.
+    layer.impasto.follow_proxy_deformation = False
     points, normals = sample_surface(proxy, arguments.surface_strokes, rng)
     colors, shade = surface_colors(points, normals, rng)
     order = np.argsort(shade + rng.normal(0.0, 0.1, len(shade)))  # dark underpainting first

@@ -102,11 +102,26 @@ def active_tool_name(context):
     return None
 
 
+_tools_registered = False
+
+
 def register():
+    """Adds the tools to the toolbar. Without a window manager's key configuration (Blender
+    started in the background with the add-on enabled in the preferences) there is no
+    toolbar to add them to, and nothing to paint with: they are left out."""
+    global _tools_registered
+    window_manager = bpy.context.window_manager
+    if window_manager is None or window_manager.keyconfigs.default is None:
+        return
     for index, cls in enumerate(TOOL_CLASSES):
         bpy.utils.register_tool(cls, separator=index == 0, group=False)
+    _tools_registered = True
 
 
 def unregister():
+    global _tools_registered
+    if not _tools_registered:
+        return
     for cls in reversed(TOOL_CLASSES):
         bpy.utils.unregister_tool(cls)
+    _tools_registered = False
