@@ -182,10 +182,11 @@ class MixedOrderSolver {
 
   // γd(z_i) (c'_i, α'_i) of §2.2.5 for every kept fragment (the factor cancels in c'_i / α'_i).
   // A sweep over the events where fragment i enters and leaves the S window (z_i ± d/2 for a
-  // constant window) and where its box filter opens and closes (z_i ± γd/2): between two consecutive events S is constant, so the integral
-  // of S from the first event grows by S × length, and fragment i's box integral is the
-  // integral where its box closes minus the integral where it opens. At most 4n
-  // sub-intervals, O(1) each, plus an O(log n) tree update per entering or leaving fragment.
+  // constant window) and where its box filter opens and closes (z_i ± γd/2): between two
+  // consecutive events S is constant, so the integral of S from the first event grows by
+  // S × length, and fragment i's box integral is the integral where its box closes minus the
+  // integral where it opens. At most 4n sub-intervals, O(1) each, plus an O(log n) tree
+  // update per entering or leaving fragment.
   template <bool PaintOrderTree>
   void integrate_replacement_colors() {
     const size_t n = reach_;
