@@ -1,6 +1,7 @@
 // Bindings of core/motion: time aggregate objects, sample times, effects, shaders and the
 // motion renderer. Documented once in the core headers; docstrings here say shapes and units.
 #include "arrays.h"
+#include "render_progress.h"
 #include "motion/adaptive_sampling.h"
 #include "motion/motion_renderer.h"
 
@@ -193,18 +194,7 @@ void bind_motion(py::module_& m) {
       .def_property_readonly("memory_bytes", &MotionRenderer::memory_bytes)
       .def(
           "render",
-          [](MotionRenderer& renderer, std::optional<py::function> progress,
-             double progress_interval_s) {
-            std::function<bool(int, int)> report;
-            if (progress) {
-              report = [&progress](int done, int total) {
-                py::gil_scoped_acquire acquire;
-                return (*progress)(done, total).cast<bool>();
-              };
-            }
-            py::gil_scoped_release release;
-            return renderer.render(report, progress_interval_s);
-          },
+          &render_with_python_progress<MotionRenderer>,
           py::arg("progress") = py::none(), py::arg("progress_interval_s") = 0.1,
           "Every tile; progress(tiles_done, tile_count) -> bool on this thread, False cancels. "
           "Returns False if cancelled.")

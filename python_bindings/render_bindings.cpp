@@ -1,5 +1,6 @@
 // Bindings of core/render: settings and the frame renderer.
 #include "arrays.h"
+#include "render_progress.h"
 #include "render/frame_merge.h"
 #include "render/frame_renderer.h"
 
@@ -76,19 +77,7 @@ void bind_render(py::module_& m) {
            py::call_guard<py::gil_scoped_release>())
       .def(
           "render",
-          [](FrameRenderer& renderer, std::optional<py::function> progress,
-             double progress_interval_s) {
-            std::function<bool(int, int)> report;
-            if (progress) {
-              // Called on this thread while the tiles render; Python needs the GIL back.
-              report = [&progress](int done, int total) {
-                py::gil_scoped_acquire acquire;
-                return (*progress)(done, total).cast<bool>();
-              };
-            }
-            py::gil_scoped_release release;
-            return renderer.render(report, progress_interval_s);
-          },
+          &render_with_python_progress<FrameRenderer>,
           py::arg("progress") = py::none(), py::arg("progress_interval_s") = 0.1,
           "prepare() and every tile. progress(tiles_done, tile_count) -> bool is called on "
           "this thread every progress_interval_s seconds and at the end; False cancels. "
@@ -161,18 +150,7 @@ void bind_render(py::module_& m) {
           "values.")
       .def(
           "render",
-          [](MergedFrameRenderer& renderer, std::optional<py::function> progress,
-             double progress_interval_s) {
-            std::function<bool(int, int)> report;
-            if (progress) {
-              report = [&progress](int done, int total) {
-                py::gil_scoped_acquire acquire;
-                return (*progress)(done, total).cast<bool>();
-              };
-            }
-            py::gil_scoped_release release;
-            return renderer.render(report, progress_interval_s);
-          },
+          &render_with_python_progress<MergedFrameRenderer>,
           py::arg("progress") = py::none(), py::arg("progress_interval_s") = 0.1,
           "Every tile; progress(tiles_done, tile_count) -> bool on this thread, False cancels. "
           "Returns False if cancelled.")

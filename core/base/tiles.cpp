@@ -3,6 +3,10 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <future>
 #include <stdexcept>
 
 namespace impasto {
@@ -45,6 +49,54 @@ void parallel_for_tiles(int first, int count, const std::function<void(int)>& bo
                     [&](const tbb::blocked_range<int>& range) {
                       for (int i = range.begin(); i != range.end(); ++i) body(i);
                     });
+}
+
+bool render_tiles_reporting_progress(int count, const std::function<void(int)>& render_tile,
+                                     const std::function<bool(int, int)>& progress,
+                                     double progress_interval_s) {
+  if (!progress) {
+    parallel_for_tiles(0, count, render_tile);
+    return true;
+  }
+  // A first report before any tile starts, so a cancel that is already pending stops all.
+  if (!progress(0, count)) return false;
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false};
+  // The tiles run on a helper thread that hands them to TBB; this thread only waits, reports
+  // progress and forwards cancellation.
+  std::exception_ptr tile_error;
+  std::future<void> tiles = std::async(std::launch::async, [&] {
+    try {
+      parallel_for_tiles(0, count, [&](int index) {
+        if (cancelled.load(std::memory_order_relaxed)) return;
+        render_tile(index);
+        done.fetch_add(1, std::memory_order_relaxed);
+      });
+    } catch (...) {
+      tile_error = std::current_exception();
+    }
+  });
+  const auto interval = std::chrono::duration<double>(std::max(progress_interval_s, 1e-3));
+  std::exception_ptr progress_error;
+  int reported = 0;
+  // Reports only when more tiles are done than last time.
+  const auto report = [&] {
+    const int now = done.load();
+    if (now == reported || cancelled) return;
+    reported = now;
+    try {
+      if (!progress(now, count)) cancelled = true;
+    } catch (...) {
+      progress_error = std::current_exception();
+      cancelled = true;
+    }
+  };
+  while (tiles.wait_for(interval) != std::future_status::ready) report();
+  tiles.get();
+  if (tile_error) std::rethrow_exception(tile_error);
+  report();
+  if (progress_error) std::rethrow_exception(progress_error);
+  return !cancelled;
 }
 
 }  // namespace impasto

@@ -41,4 +41,14 @@ class TileGrid {
 // Runs body(tile_index) for every index in [first, first + count) on TBB's thread pool.
 void parallel_for_tiles(int first, int count, const std::function<void(int)>& body);
 
+// Renders tiles [0, count) with render_tile(index) on TBB's thread pool while the calling
+// thread reports progress(tiles_done, count): once before any tile starts, then at most every
+// progress_interval_s seconds (at least 1 ms) when more tiles are done, and once at the end.
+// progress returning false cancels: tiles not yet started are skipped, and the function
+// returns false. An empty progress renders all tiles without reports and returns true.
+// An exception thrown by render_tile or by progress is rethrown here after the tiles stop.
+bool render_tiles_reporting_progress(int count, const std::function<void(int)>& render_tile,
+                                     const std::function<bool(int, int)>& progress,
+                                     double progress_interval_s);
+
 }  // namespace impasto

@@ -3,11 +3,7 @@
 #include "composite/splat_rasterizer.h"  // kEmptyDepth
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <exception>
-#include <future>
 #include <stdexcept>
 #include <string>
 
@@ -151,47 +147,8 @@ void MergedFrameRenderer::render_tile(int index) {
 bool MergedFrameRenderer::render(const std::function<bool(int, int)>& progress,
                                  double progress_interval_s) {
   motion_.prepare();
-  const int total = tile_count();
-  if (!progress) {
-    parallel_for_tiles(0, total, [&](int index) { render_tile(index); });
-    return true;
-  }
-  if (!progress(0, total)) return false;
-  std::atomic<int> done{0};
-  std::atomic<bool> cancelled{false};
-  std::exception_ptr tile_error;
-  // TBB merges the tiles from a helper thread; this thread reports progress and cancels.
-  std::future<void> tiles = std::async(std::launch::async, [&] {
-    try {
-      parallel_for_tiles(0, total, [&](int index) {
-        if (cancelled.load(std::memory_order_relaxed)) return;
-        render_tile(index);
-        done.fetch_add(1, std::memory_order_relaxed);
-      });
-    } catch (...) {
-      tile_error = std::current_exception();
-    }
-  });
-  const auto interval = std::chrono::duration<double>(std::max(progress_interval_s, 1e-3));
-  std::exception_ptr progress_error;
-  int reported = 0;
-  const auto report = [&] {
-    const int now = done.load();
-    if (now == reported || cancelled) return;
-    reported = now;
-    try {
-      if (!progress(now, total)) cancelled = true;
-    } catch (...) {
-      progress_error = std::current_exception();
-      cancelled = true;
-    }
-  };
-  while (tiles.wait_for(interval) != std::future_status::ready) report();
-  tiles.get();
-  if (tile_error) std::rethrow_exception(tile_error);
-  if (progress_error) std::rethrow_exception(progress_error);
-  report();
-  return !cancelled;
+  return render_tiles_reporting_progress(
+      tile_count(), [&](int index) { render_tile(index); }, progress, progress_interval_s);
 }
 
 }  // namespace impasto

@@ -10,10 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <atomic>
-#include <chrono>
-#include <exception>
-#include <future>
 
 namespace impasto {
 
@@ -172,51 +168,10 @@ DeepImage FrameRenderer::deep_image() const {
 bool FrameRenderer::render(const std::function<bool(int, int)>& progress,
                            double progress_interval_s) {
   prepare();
-  const int total = tile_count();
-  if (!progress) {
-    render_tiles(0, total);
-    return true;
-  }
-  // A first report before any tile starts, so a cancel that is already pending stops all.
-  if (!progress(0, total)) return false;
-  std::atomic<int> done{0};
-  std::atomic<bool> cancelled{false};
-  // The tiles run on a helper thread that hands them to TBB; this thread only waits, reports
-  // progress and forwards cancellation.
-  std::exception_ptr tile_error;
-  std::future<void> tiles = std::async(std::launch::async, [&] {
-    try {
-      SplatShading shading = tile_shading();
-      parallel_for_tiles(0, total, [&](int index) {
-        if (cancelled.load(std::memory_order_relaxed)) return;
-        render_tile(index, shading);
-        done.fetch_add(1, std::memory_order_relaxed);
-      });
-    } catch (...) {
-      tile_error = std::current_exception();
-    }
-  });
-  const auto interval = std::chrono::duration<double>(std::max(progress_interval_s, 1e-3));
-  std::exception_ptr progress_error;
-  int reported = 0;
-  // Reports only when more tiles are done than last time.
-  const auto report = [&] {
-    const int now = done.load();
-    if (now == reported || cancelled) return;
-    reported = now;
-    try {
-      if (!progress(now, total)) cancelled = true;
-    } catch (...) {
-      progress_error = std::current_exception();
-      cancelled = true;
-    }
-  };
-  while (tiles.wait_for(interval) != std::future_status::ready) report();
-  tiles.get();
-  if (tile_error) std::rethrow_exception(tile_error);
-  if (progress_error) std::rethrow_exception(progress_error);
-  report();
-  return !cancelled;
+  const SplatShading shading = tile_shading();
+  return render_tiles_reporting_progress(
+      tile_count(), [&](int index) { render_tile(index, shading); }, progress,
+      progress_interval_s);
 }
 
 }  // namespace impasto

@@ -5,6 +5,8 @@
 #include <atomic>
 #include <random>
 #include <stdexcept>
+#include <chrono>
+#include <thread>
 #include <vector>
 
 namespace impasto {
@@ -83,6 +85,57 @@ TEST(ParallelForTiles, VisitsEveryIndexOnce) {
   std::vector<std::atomic<int>> visits(300);
   parallel_for_tiles(40, 200, [&](int i) { visits[size_t(i)].fetch_add(1); });
   for (int i = 0; i < 300; ++i) EXPECT_EQ(visits[size_t(i)].load(), i >= 40 && i < 240 ? 1 : 0);
+}
+
+TEST(RenderTilesReportingProgress, ReportsUntilEveryTileIsDone) {
+  std::vector<std::atomic<int>> visits(57);
+  std::vector<int> reports;
+  const bool finished = render_tiles_reporting_progress(
+      57,
+      [&](int i) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        visits[size_t(i)].fetch_add(1);
+      },
+      [&](int done, int total) {
+        EXPECT_EQ(total, 57);
+        reports.push_back(done);
+        return true;
+      },
+      1e-3);
+  EXPECT_TRUE(finished);
+  for (const auto& v : visits) EXPECT_EQ(v.load(), 1);
+  ASSERT_GE(reports.size(), 2u);
+  EXPECT_EQ(reports.front(), 0);
+  EXPECT_EQ(reports.back(), 57);
+  for (size_t i = 1; i < reports.size(); ++i) EXPECT_GT(reports[i], reports[i - 1]);
+}
+
+TEST(RenderTilesReportingProgress, CancelSkipsTilesNotStarted) {
+  std::atomic<int> rendered{0};
+  const auto render_tile = [&](int) { rendered.fetch_add(1); };
+  EXPECT_FALSE(render_tiles_reporting_progress(
+      100, render_tile, [](int, int) { return false; }, 0.1));
+  EXPECT_EQ(rendered.load(), 0);
+  // Without progress every tile renders and nothing can cancel.
+  EXPECT_TRUE(render_tiles_reporting_progress(100, render_tile, {}, 0.1));
+  EXPECT_EQ(rendered.load(), 100);
+}
+
+TEST(RenderTilesReportingProgress, ForwardsExceptionsFromTilesAndProgress) {
+  const auto progress = [](int, int) { return true; };
+  EXPECT_THROW(render_tiles_reporting_progress(
+                   20, [](int i) { if (i == 7) throw std::runtime_error("tile 7"); }, progress,
+                   1e-3),
+               std::runtime_error);
+  int calls = 0;
+  EXPECT_THROW(render_tiles_reporting_progress(
+                   20, [](int) {},
+                   [&](int, int) {
+                     if (++calls == 2) throw std::domain_error("progress");
+                     return true;
+                   },
+                   1e-3),
+               std::domain_error);
 }
 
 }  // namespace
