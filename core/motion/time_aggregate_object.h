@@ -3,10 +3,11 @@
 // with static topology, taken at increasing times t_0 < ... < t_{N_t-1}. Its primitives are the
 // N_t * N_F sampled triangles and the (N_t - 1) * N_E bilinear patches that join each edge at
 // sample i to itself at sample i + 1 (Eq. 5.2); the ray intersection lives in
-// motion/tao_intersector.h. Between samples every vertex moves linearly, so per-vertex motion
-// vectors are the finite differences of consecutive samples.
+// motion/tao_intersector.h. Between samples every vertex moves linearly; per-vertex motion
+// vectors are central differences of the samples (motion_vector).
 #include "base/vec.h"
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -44,11 +45,16 @@ class TimeAggregateObject {
   const Vec3f& normal(int sample, int vertex) const {
     return normals_[size_t(sample) * size_t(vertex_count_) + size_t(vertex)];
   }
-  // Velocity of vertex j during [t_i, t_{i+1}] (world units per time unit): the finite
-  // difference (v_j(t_{i+1}) - v_j(t_i)) / (t_{i+1} - t_i), exact for the TAO's linear motion.
-  Vec3 velocity(int interval, int vertex) const {
-    return (position(interval + 1, vertex) - position(interval, vertex)) /
-           (times_[size_t(interval) + 1] - times_[size_t(interval)]);
+  // Motion vector of vertex j at sample i (world units per time unit): the central difference
+  // (v_j(t_{i+1}) - v_j(t_{i-1})) / (t_{i+1} - t_{i-1}), one-sided at the first and last sample;
+  // exact for uniform motion and for motion quadratic in time on uniform samples. Interpolated
+  // linearly between samples it is continuous in time, unlike the velocity of each interval,
+  // which jumps at every sample of an accelerating mesh. Time shift (Algorithm 6) needs that continuity: a jump in
+  // |motion| leaves a gap between the shifted times of neighbouring fragments.
+  Vec3 motion_vector(int sample, int vertex) const {
+    const int before = std::max(sample - 1, 0), after = std::min(sample + 1, sample_count() - 1);
+    return (position(after, vertex) - position(before, vertex)) /
+           (times_[size_t(after)] - times_[size_t(before)]);
   }
   const Vec3& reference_position(int vertex) const {
     return reference_positions_.empty() ? positions_[size_t(vertex)]

@@ -180,7 +180,8 @@ TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& 
     const Vec3 n0(tao.normal(s.interval, t[c])), n1(tao.normal(s.interval + 1, t[c]));
     n += w[c] * (n0 + r * (n1 - n0));
     p.uv += w[c] * tao.uv(t[c]);
-    p.motion += w[c] * tao.velocity(s.interval, t[c]);
+    const Vec3 m0 = tao.motion_vector(s.interval, t[c]), m1 = tao.motion_vector(s.interval + 1, t[c]);
+    p.motion += w[c] * (m0 + r * (m1 - m0));
     p.reference += w[c] * tao.reference_position(t[c]);
   }
   const double length = glm::length(n);

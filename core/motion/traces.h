@@ -41,7 +41,8 @@ struct TracePoint {
   Vec3 position{0.0};     // world position on the ray
   Vec3 normal{0.0, 0.0, 1.0};  // unit, interpolated from the vertex normals at this time
   Vec2 uv{0.0};
-  Vec3 motion{0.0};       // surface velocity, world units per time unit (motion vector)
+  Vec3 motion{0.0};       // motion vector, world units per time unit, continuous in time
+                          // (TimeAggregateObject::motion_vector interpolated)
   Vec3 reference{0.0};    // the same surface point in the TAO's reference configuration
 };
 

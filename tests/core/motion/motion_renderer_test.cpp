@@ -308,6 +308,52 @@ TEST(MotionRenderer, TimeShiftMovesFastPartsBackInTime) {
   EXPECT_GT(covered, 20);
 }
 
+TEST(MotionRenderer, MotionVectorsAreContinuousSoTimeShiftLeavesNoGaps) {
+  // An accelerating square, x offset -2 + 4 t^2 (velocity 8 t), on 21 coarse samples: the
+  // velocity of each sample interval jumps by 0.4 at every sample.
+  const auto accelerate = [](const Vec3& p, double t) { return p + Vec3(-2 + 4 * t * t, 0, 0); };
+  const auto tao = test::sample_motion(unit_square(), uniform_sample_times(0.0, 1.0, 21), accelerate);
+  const Camera camera = test::camera_at({0, 0, 5}, 48, 36);
+  MotionObject shifted, reference;
+  shifted.tao = reference.tao = tao;
+  MotionEffect instant;
+  // Shifted time t + 0.01 * 8 t = 1.08 t, so the frame at 0.81 shows the sample at t = 0.75,
+  // where the interval velocities 5.8 and 6.2 would leave the gap (0.808, 0.812).
+  instant.time = 0.81;
+  instant.time_shift = -0.01;
+  shifted.effects = {instant};
+  const double shown = 0.75;
+  instant.time = shown;
+  instant.time_shift = 0.0;
+  reference.effects = {instant};
+  MotionRenderSettings settings;
+  settings.trace_time_step = 0.01;
+  MotionRenderer a(camera, {shifted}, settings), b(camera, {reference}, settings);
+  a.render();
+  b.render();
+  // Away from the first and last sample the central differences of t^2 are exact, and so is
+  // their linear interpolation: the motion vector is 8 t all along the trace, with no jumps.
+  const Vec2 pixel = camera.project({0.3, 0.1, 0.0}).pixel;
+  const std::vector<TraceFragment> trace = a.trace_fragments(pixel);
+  ASSERT_GT(trace.size(), 10u);
+  for (const TraceFragment& f : trace)
+    for (const TracePoint* p : {&f.left, &f.center, &f.right}) {
+      EXPECT_NEAR(p->motion.x, 8 * p->time, 1e-9) << "t = " << p->time;
+      EXPECT_NEAR(p->motion.y, 0.0, 1e-12);
+    }
+  // So the shifted frame is the square at exactly one earlier instant: no gaps at the samples.
+  const double left = -2 + 4 * shown * shown - 0.5;
+  int covered = 0;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec3 q = camera.unproject({x + 0.5, y + 0.5}, 5.0);
+      if (std::abs(q.x - left) < 0.02 || std::abs(q.x - left - 1) < 0.02) continue;  // edges
+      EXPECT_NEAR(a.combined().at(x, y).a, b.combined().at(x, y).a, 1e-6) << x << ", " << y;
+      covered += b.combined().at(x, y).a > 0.5f;
+    }
+  EXPECT_GT(covered, 50);
+}
+
 TEST(CoverageComposite, AddsCoverageFrontToBackClampedAtOne) {
   std::vector<CoverageFragment> f = {{Vec3f(0, 0, 1), 0.5f, 3.0},
                                      {Vec3f(1, 0, 0), 0.4f, 1.0},

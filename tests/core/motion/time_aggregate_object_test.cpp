@@ -47,10 +47,13 @@ TEST(TimeAggregateObject, CountsEdgesAndAdjacency) {
     EXPECT_GT(glm::dot(Vec3(tao.normal(1, j)), sphere.vertices[size_t(j)]), 0.95);
 }
 
-TEST(TimeAggregateObject, VelocityIsTheFiniteDifference) {
+TEST(TimeAggregateObject, MotionVectorIsTheCentralDifference) {
+  // x = 0, 1, 2 at t = 0, 0.5, 2: one-sided at the ends, central in between.
   const TimeAggregateObject tao({0.0, 0.5, 2.0}, triangle_samples(3), {{0, 1, 2}});
-  EXPECT_NEAR(tao.velocity(0, 1).x, 2.0, 1e-15);
-  EXPECT_NEAR(tao.velocity(1, 1).x, 1.0 / 1.5, 1e-15);
+  EXPECT_NEAR(tao.motion_vector(0, 1).x, 2.0, 1e-15);
+  EXPECT_NEAR(tao.motion_vector(1, 1).x, 1.0, 1e-15);
+  EXPECT_NEAR(tao.motion_vector(2, 1).x, 1.0 / 1.5, 1e-15);
+  EXPECT_EQ(tao.motion_vector(1, 2).y, 0.0);
   EXPECT_EQ(tao.interval_at(0.7), 1);
   EXPECT_EQ(tao.interval_at(5.0), 1);
   EXPECT_EQ(tao.interval_at(-1.0), 0);
