@@ -14,6 +14,7 @@ add_library(impasto_core
   composite/a_buffer.cpp
   composite/layer_opacity.cpp
   composite/deep_image.cpp
+  composite/depth_slices.cpp
   canvas/canvas_field.cpp
   render/frame_renderer.cpp
   embedding/view_ray.cpp

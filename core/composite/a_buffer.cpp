@@ -1,7 +1,11 @@
 #include "composite/a_buffer.h"
 
+#include "composite/depth_slices.h"
+
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
 namespace impasto {
@@ -63,17 +67,23 @@ uint32_t sortable_bits(float value) {
   return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
 }
 
+float offset_depth(float depth, int32_t stroke_number, double offset_per_stroke) {
+  return float(double(depth) - offset_per_stroke * double(stroke_number));
+}
+
 // The depth offset method on one pixel's fragments: sorted by offset depth z - c s (Eq. 2.3),
 // ties in array order, and composited front to back until the transmittance falls below
-// kOpaqueTransmittance, as composite_tile_front_to_back does with whole splats.
+// kOpaqueTransmittance, as composite_tile_front_to_back does with whole splats. With
+// `samples`, the composited fragments are appended to it in that order.
 MixedOrderPixel depth_offset_composite(const MixedOrderFragment* fragments, size_t count,
                                        double offset_per_stroke, FrameVector<uint64_t>& keys,
-                                       const Vec4f& background) {
+                                       const Vec4f& background,
+                                       FrameVector<DeepSample>* samples) {
   keys.clear();
   for (size_t i = 0; i < count; ++i) {
-    const float offset_depth =
-        float(double(fragments[i].depth) - offset_per_stroke * double(fragments[i].stroke_number));
-    keys.push_back(uint64_t(sortable_bits(offset_depth)) << 32 | uint64_t(i));
+    const float key =
+        offset_depth(fragments[i].depth, fragments[i].stroke_number, offset_per_stroke);
+    keys.push_back(uint64_t(sortable_bits(key)) << 32 | uint64_t(i));
   }
   std::sort(keys.begin(), keys.end());
   Vec3f rgb(0.0f);
@@ -83,6 +93,7 @@ MixedOrderPixel depth_offset_composite(const MixedOrderFragment* fragments, size
   constexpr float kVisibleTransmittance = 1.0f - kMixedOrderVisibleAlpha;
   for (const uint64_t key : keys) {
     const MixedOrderFragment& f = fragments[key & 0xffffffffu];
+    if (samples) samples->push_back({f.color, f.alpha, f.depth});
     rgb += transmittance * f.color;
     const float before = transmittance;
     transmittance *= 1.0f - f.alpha;
@@ -110,7 +121,7 @@ MixedOrderPixel composite_pixel(const MixedOrderFragment* fragments, size_t coun
       break;
   }
   return depth_offset_composite(fragments, count, compositing.depth_offset_per_stroke,
-                                workspace.offset_keys, background);
+                                workspace.offset_keys, background, deep_samples);
 }
 
 // Eq. 4.2 on one pixel: pass i composites the fragments of the strokes in more than i passes
@@ -139,6 +150,98 @@ MixedOrderPixel composite_pixel_in_passes(const MixedOrderFragment* fragments,
   return sum;
 }
 
+// The over operator front to back, one deep sample at a time, with the Depth pass of
+// mixed_order_composite (the depth at which the alpha reaches kMixedOrderVisibleAlpha).
+struct FrontToBack {
+  Vec3f rgb{0.0f};
+  float transmittance = 1.0f;
+  float depth = kEmptyDepth;
+  void add(const DeepSample& s) {
+    rgb += transmittance * s.color;
+    const float before = transmittance;
+    transmittance *= 1.0f - s.alpha;
+    if (before > 1.0f - kMixedOrderVisibleAlpha && transmittance <= 1.0f - kMixedOrderVisibleAlpha)
+      depth = s.depth;
+  }
+  Vec4f color() const { return Vec4f(rgb, 1.0f - transmittance); }
+};
+
+// One pixel (`pixel` is a 1 x 1 rect) whose fragments exceed the budget even alone: for each
+// opacity pass, its splats sorted by compositing depth (the depth, or the offset depth for
+// DepthOffset; a splat's fragments share it) are cut into depth slices (depth_slices.h), and
+// each slice's A-buffer holds only the splats its replacement colours read. The slices'
+// samples composite front to back, which is the whole pixel's composite.
+MixedOrderPixel composite_pixel_in_depth_slices(
+    const SplatList& splats, const uint32_t* splats_begin, const uint32_t* splats_end,
+    const SplatShading& shading, const PixelRect& pixel, const PixelCompositing& compositing,
+    size_t max_fragment_bytes, TileABufferWorkspace& workspace, const Vec4f& background,
+    FrameVector<DeepSample>* deep_samples) {
+  const OpacityPasses* passes = compositing.opacity_passes;
+  const bool in_passes = passes && !passes->single_opaque_pass();
+  const bool by_offset = compositing.method == ABufferComposite::DepthOffset;
+  const std::optional<MixedOrderSettings> window =
+      by_offset ? std::nullopt : std::optional<MixedOrderSettings>(compositing.mixed_order);
+  const size_t max_fragments =
+      std::max<size_t>(1, max_fragment_bytes / TileABuffer::kBytesPerFragment);
+  // Slices behind this transmittance cannot change the pixel by more than the method's own
+  // early-out allows (none for an exact mixed order, ε = 0).
+  const float stop_transmittance =
+      by_offset ? kOpaqueTransmittance : float(compositing.mixed_order.opaque_transmittance);
+  // The splats that can reach the pixel, in paint order, with their compositing depths.
+  std::vector<uint32_t> reaching;
+  std::vector<float> keys;
+  for (const uint32_t* index = splats_begin; index != splats_end; ++index) {
+    const Splat& splat = splats[*index];
+    const SplatBounds b = splat_bounds(splat);
+    if (b.x0 > pixel.x0 || b.x1 <= pixel.x0 || b.y0 > pixel.y0 || b.y1 <= pixel.y0) continue;
+    const float key = by_offset ? offset_depth(splat.depth, splat.stroke_number,
+                                               compositing.depth_offset_per_stroke)
+                                : splat.depth;
+    if (!std::isfinite(key)) throw std::invalid_argument("a fragment depth is NaN or infinite");
+    reaching.push_back(*index);
+    keys.push_back(key);
+  }
+  MixedOrderPixel sum;
+  sum.depth = kEmptyDepth;
+  std::vector<uint32_t> read;
+  std::vector<float> sorted;
+  FrameVector<DeepSample> samples;
+  const int pass_count = in_passes ? passes->pass_count() : 1;
+  for (int pass = 0; pass < pass_count; ++pass) {
+    const auto in_pass = [&](uint32_t splat) {
+      return !in_passes || passes->stroke_pass_count[size_t(splats[splat].stroke)] > pass;
+    };
+    sorted.clear();
+    for (size_t k = 0; k < reaching.size(); ++k)
+      if (in_pass(reaching[k])) sorted.push_back(keys[k]);
+    std::sort(sorted.begin(), sorted.end());
+    FrontToBack composite;
+    for (const DepthSlice& slice : plan_depth_slices(sorted, max_fragments, window)) {
+      read.clear();
+      for (size_t k = 0; k < reaching.size(); ++k)
+        if (keys[k] >= slice.read_begin && keys[k] < slice.read_end && in_pass(reaching[k]))
+          read.push_back(reaching[k]);
+      workspace.buffer.fill(splats, read.data(), read.data() + read.size(), shading, pixel);
+      samples.clear();
+      composite_pixel(workspace.buffer.pixel_begin(0, 0), workspace.buffer.pixel_count(0, 0),
+                      compositing, workspace, Vec4f(0.0f), &samples);
+      // A depth-offset slice reads only its own fragments; a mixed-order one also reads its
+      // neighbours' margins, whose samples belong to those neighbours.
+      for (const DeepSample& s : samples) {
+        if (!by_offset && !(s.depth >= slice.begin && s.depth < slice.end)) continue;
+        composite.add(s);
+        if (deep_samples) deep_samples->push_back(s);
+        if (composite.transmittance < stop_transmittance) break;
+      }
+      if (composite.transmittance < stop_transmittance) break;
+    }
+    sum.color += (in_passes ? passes->weights[size_t(pass)] : 1.0f) * composite.color();
+    if (pass == 0) sum.depth = composite.depth;
+  }
+  sum.color += (1.0f - sum.color.w) * background;
+  return sum;
+}
+
 }  // namespace
 
 void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_begin,
@@ -156,10 +259,27 @@ void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_beg
         "(opacity 1 or 0): depth offset and translucent layers composite in ways deep "
         "samples cannot hold");
   // The memory budget: halve the longer side while the fragments might not fit (a part is
-  // composited like a tile of its own).
-  if (rect.width * rect.height > 1 &&
+  // composited like a tile of its own); a single pixel over it is composited in depth slices.
+  const bool over_budget =
       fragment_bound(splats, splats_begin, splats_end, rect) * TileABuffer::kBytesPerFragment >
-          max_fragment_bytes) {
+      max_fragment_bytes;
+  // Pixel (x, y) of the rect (rect-relative) gets its composite and deep samples' pixel index.
+  const auto store = [&](int x, int y, const MixedOrderPixel& pixel) {
+    const int wx = rect.x0 + x - window.x0, wy = rect.y0 + y - window.y0;
+    if (deep_samples)
+      deep_samples->pixel.resize(deep_samples->samples.size(),
+                                 uint32_t(size_t(wy) * size_t(window.width) + size_t(wx)));
+    color.at(wx, wy) = pixel.color;
+    depth.at(wx, wy) = pixel.depth;
+  };
+  if (over_budget && rect.width * rect.height == 1) {
+    store(0, 0, composite_pixel_in_depth_slices(
+                    splats, splats_begin, splats_end, shading, rect, compositing,
+                    max_fragment_bytes, workspace, background,
+                    deep_samples ? &deep_samples->samples : nullptr));
+    return;
+  }
+  if (over_budget) {
     PixelRect first = rect, second = rect;
     if (rect.width >= rect.height) {
       first.width = rect.width / 2;
@@ -188,12 +308,7 @@ void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_beg
                                                 compositing, workspace, background)
                     : composite_pixel(fragments, count, compositing, workspace, background,
                                       deep_samples ? &deep_samples->samples : nullptr);
-      const int wx = rect.x0 + x - window.x0, wy = rect.y0 + y - window.y0;
-      if (deep_samples)
-        deep_samples->pixel.resize(deep_samples->samples.size(),
-                                   uint32_t(size_t(wy) * size_t(window.width) + size_t(wx)));
-      color.at(wx, wy) = pixel.color;
-      depth.at(wx, wy) = pixel.depth;
+      store(x, y, pixel);
     }
 }
 

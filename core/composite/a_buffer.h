@@ -96,7 +96,9 @@ struct PixelCompositing {
 // composite_tile_front_to_back (kEmptyDepth where the alpha never reaches 1/255), taken from
 // the pass of all visible strokes. A tile whose fragments could exceed `max_fragment_bytes`
 // (fragment_bound x TileABuffer::kBytesPerFragment) is split in halves until they fit or a
-// part is one pixel. With `deep_samples` (MixedOrder and DepthOnly in one pass only; throws
+// part is one pixel; a pixel over it alone is composited in depth slices (depth_slices.h), the
+// same result to float rounding, and throws std::length_error when the fragments within one
+// paint-order window exceed it (or a depth is NaN: std::invalid_argument). With `deep_samples` (MixedOrder and DepthOnly in one pass only; throws
 // std::invalid_argument otherwise) every pixel's deep samples are appended to it.
 void composite_tile_a_buffer(const SplatList& splats, const uint32_t* splats_begin,
                              const uint32_t* splats_end, const SplatShading& shading,

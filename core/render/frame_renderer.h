@@ -38,7 +38,8 @@ struct RenderSettings {
   double paint_order_window_growth = 0.0; // b of d(z) = d + b z, in [0, 1) (mixed order)
   double smoothing = 0.5;                 // γ of §2.2.5, in (0, 1] (mixed order)
   // Bytes that the tile A-buffers of all threads may hold together (mixed order and depth
-  // only): a tile whose fragments might not fit its share is split into smaller parts.
+  // only): a tile whose fragments might not fit its share is split into smaller parts, down
+  // to single pixels composited in depth slices (composite/depth_slices.h).
   size_t fragment_memory_budget = size_t(2) << 30;
   int tile_size = 64;                     // pixels
   Vec4f background{0.0f};                 // premultiplied RGBA under the painting

@@ -1,6 +1,7 @@
 #include "render/frame_renderer.h"
 
 #include "../test_util.h"
+#include "composite/a_buffer.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -409,10 +410,19 @@ TEST(FrameRenderer, MixedOrderPixelsIgnoreTilesThreadsAndMemoryBudget) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
     same(render(strokes, settings));
   }
-  // A budget too small for any tile: tiles split down to parts of one pixel.
-  RenderSettings tight = settings;
-  tight.fragment_memory_budget = 1000;
-  same(render(strokes, tight));
+  // A budget too small for any tile: tiles split down to single pixels, and the pixels still
+  // over it composite in depth slices, the same picture to rounding. (Two threads, each with
+  // a share of the budget.)
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    RenderSettings tight = settings;
+    tight.fragment_memory_budget = 2 * 100 * TileABuffer::kBytesPerFragment;
+    const FrameRenderer sliced = render(strokes, tight);
+    EXPECT_LT(largest_difference(reference.combined(), sliced.combined()), 1e-5);
+    // Too small for the fragments within one paint-order window: a clear error.
+    tight.fragment_memory_budget = 2 * 8 * TileABuffer::kBytesPerFragment;
+    EXPECT_THROW(render(strokes, tight), std::length_error);
+  }
   // The border window crops the full frame.
   const PixelRect window{37, 21, 91, 67};
   const FrameRenderer border = render(strokes, settings, window);
