@@ -23,10 +23,10 @@ def render_window(render):
     return x0, y0, max(x1 - x0, 0), max(y1 - y0, 0)
 
 
-def camera_from_object(camera_object, render):
-    """`_impasto.Camera` for a camera object (evaluated for the frame) and render settings.
-    Raises ValueError for objects that are not perspective or orthographic cameras."""
-    impasto = core_module.require()
+def blender_camera_params(camera_object, render):
+    """Keyword arguments of `_impasto.Camera.from_blender` for a camera object (evaluated for
+    the frame) and render settings. Raises ValueError for objects that are not perspective or
+    orthographic cameras."""
     if camera_object is None:
         raise ValueError("the scene has no camera")
     if camera_object.type != 'CAMERA':
@@ -37,11 +37,22 @@ def camera_from_object(camera_object, render):
         raise ValueError(f"camera '{camera_object.name}' is {data.type.lower()}; impasto renders "
                          "perspective and orthographic cameras only")
     width, height = render_resolution(render)
-    return impasto.Camera.from_blender(
-        np.array(camera_object.matrix_world.normalized(), dtype=np.float64),
-        data.type == 'PERSP', data.lens, data.ortho_scale, data.sensor_width,
-        data.sensor_height, data.sensor_fit, data.shift_x, data.shift_y, data.clip_start,
-        data.clip_end, width, height, render.pixel_aspect_x, render.pixel_aspect_y)
+    return dict(
+        world_from_camera=np.array(camera_object.matrix_world.normalized(), dtype=np.float64),
+        perspective=data.type == 'PERSP', lens_mm=data.lens, ortho_scale=data.ortho_scale,
+        sensor_width_mm=data.sensor_width, sensor_height_mm=data.sensor_height,
+        sensor_fit=data.sensor_fit, shift_x=data.shift_x, shift_y=data.shift_y,
+        clip_start=data.clip_start, clip_end=data.clip_end, resolution_x=width,
+        resolution_y=height, pixel_aspect_x=render.pixel_aspect_x,
+        pixel_aspect_y=render.pixel_aspect_y)
+
+
+def camera_from_object(camera_object, render):
+    """`_impasto.Camera` for a camera object (evaluated for the frame) and render settings
+    (blender_camera_params). Raises ValueError for objects that are not perspective or
+    orthographic cameras."""
+    params = blender_camera_params(camera_object, render)
+    return core_module.require().Camera.from_blender(**params)
 
 
 def camera_from_view(region, region_view):

@@ -40,11 +40,10 @@ def layer_world_points(obj, matrix_world, arrays, frame):
     return layer_to_world(posed, matrix_world)
 
 
-def core_strokes(arrays, position, world_radius, brush_offset=0, opacity=1.0):
-    """`_impasto.Strokes` from layer arrays with the given world positions and radii, every
-    stroke with the layer's `opacity`."""
-    impasto = core_module.require()
-    return impasto.Strokes(
+def core_stroke_arrays(arrays, position, world_radius, brush_offset=0, opacity=1.0):
+    """Keyword arrays of `_impasto.Strokes` from layer arrays with the given world positions
+    and radii, every stroke with the layer's `opacity`."""
+    return dict(
         position=position, world_radius=world_radius, pressure=arrays["pressure"],
         reference_screen=arrays["reference_screen"], stroke_start=arrays["stroke_start"],
         color=arrays["color"], width_px=arrays["width_px"], spacing=arrays["spacing"],
@@ -71,32 +70,43 @@ class GatheredStrokes:
         return 0 if self.strokes is None else self.strokes.stroke_count
 
 
-def gather_strokes(depsgraph, with_brush_alphas=False):
-    """Every visible stroke layer of `depsgraph` in one `_impasto.Strokes` (world positions =
-    evaluated matrix_world @ local, the local points first keyed and skinned to the proxy's
-    pose, animation/frame.py; the opacity keyed too), with the brushes of all layers
-    concatenated and each layer's brush indices offset accordingly. Raises ValueError naming
-    the layer and stroke on bad strokes (the proxy or configuration key on bad animation
-    data), RuntimeError on brush images that cannot be loaded."""
-    impasto = core_module.require()
-    combined = None
-    brushes, brush_alphas = [], []
+def layer_stroke_arrays(depsgraph):
+    """Every visible stroke layer of `depsgraph` with at least one stroke, in depsgraph order,
+    as (layer object, its IMPASTO_PG_brush list, keyword arrays of `_impasto.Strokes`): world
+    positions = evaluated matrix_world @ local, the local points first keyed and skinned to
+    the proxy's pose (animation/frame.py), the layer's keyed opacity on every stroke, and
+    brush indices offset by the brushes of the layers before it. Raises ValueError naming the
+    layer and stroke on a brush index the layer lacks."""
     frame = FrameAnimation(depsgraph)
+    brush_offset = 0
     for obj, matrix_world in visible_layer_instances(depsgraph):
         arrays = layer_mesh.read_strokes(obj.data)
         if len(arrays["stroke_start"]) < 2:
             continue
-        layer_name = obj.name
         layer_brushes = list(obj.impasto.brushes)
         used = np.unique(arrays["brush"])
         if used[0] < 0 or used[-1] >= len(layer_brushes):
             bad = int(used[0] if used[0] < 0 else used[-1])
             stroke = int(np.flatnonzero(arrays["brush"] == bad)[0])
-            raise ValueError(f"stroke layer '{layer_name}': stroke {stroke} uses brush {bad} but "
+            raise ValueError(f"stroke layer '{obj.name}': stroke {stroke} uses brush {bad} but "
                              f"the layer has {len(layer_brushes)} brush(es)")
         position, world_radius = layer_world_points(obj, matrix_world, arrays, frame)
-        strokes = core_strokes(arrays, position, world_radius, brush_offset=len(brushes),
-                               opacity=frame.layer_opacity(obj))
+        yield obj, layer_brushes, core_stroke_arrays(arrays, position, world_radius,
+                                                     brush_offset, frame.layer_opacity(obj))
+        brush_offset += len(layer_brushes)
+
+
+def gather_strokes(depsgraph, with_brush_alphas=False):
+    """Every visible stroke layer of `depsgraph` (layer_stroke_arrays) in one
+    `_impasto.Strokes`, with the brushes of all layers concatenated. Raises ValueError naming
+    the layer and stroke on bad strokes (the proxy or configuration key on bad animation
+    data), RuntimeError on brush images that cannot be loaded."""
+    impasto = core_module.require()
+    combined = None
+    brushes, brush_alphas = [], []
+    for obj, layer_brushes, arrays in layer_stroke_arrays(depsgraph):
+        layer_name = obj.name
+        strokes = impasto.Strokes(**arrays)
         for brush in layer_brushes:
             brushes.append(brush_export.core_brush(brush, layer_name))
             if with_brush_alphas:
