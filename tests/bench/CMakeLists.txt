@@ -13,3 +13,15 @@ add_executable(impasto_bench_embedding embedding_bench.cpp)
 target_link_libraries(impasto_bench_embedding PRIVATE impasto_core)
 add_executable(impasto_bench_motion motion_bench.cpp)
 target_link_libraries(impasto_bench_motion PRIVATE impasto_core)
+# The compositing benchmark on the default sample, read from a sample strokes file that
+# export_sample_strokes.py writes (scripts/bench compositing_sample generates it in
+# bench_data/ when it is missing or older than the scripts that make it).
+add_library(impasto_sample_painting STATIC sample_strokes_file.cpp compositing_methods.cpp)
+target_link_libraries(impasto_sample_painting PUBLIC impasto_core)
+add_executable(impasto_bench_compositing_sample compositing_sample_bench.cpp)
+target_link_libraries(impasto_bench_compositing_sample PRIVATE impasto_sample_painting)
+target_compile_definitions(impasto_bench_compositing_sample PRIVATE
+  IMPASTO_SAMPLE_STROKES_DEFAULT="${CMAKE_BINARY_DIR}/bench_data/painted_head_strokes.bin")
+add_executable(sample_strokes_file_tests sample_strokes_file_test.cpp)
+target_link_libraries(sample_strokes_file_tests PRIVATE impasto_sample_painting GTest::gtest_main)
+add_test(NAME SampleStrokesFile COMMAND sample_strokes_file_tests)
