@@ -14,25 +14,47 @@
 // settings) and by mixed_order_composite (§2.2.5, the sample's d, b and gamma,
 // sample_mixed_order_s); sample_mixed_order_frame_s is a whole FrameRenderer frame with the
 // MixedOrder method. Prints "name: value" lines; timings are medians of several runs, all on
-// TBB's threads. --check renders every view with the file's own settings and prints what
+// TBB's threads, and each also as the process CPU time of all threads (sample_*_cpu_s), which
+// a busy machine disturbs less than the wall clock. --check renders every view with the file's own settings and prints what
 // tests/blender/test_sample_strokes_export.py compares with the same frame rendered in Blender.
 #include "compositing_methods.h"
-#include "median_seconds.h"
 #include "sample_strokes_file.h"
 
 #include "render/frame_renderer.h"
 #include "stroke/stamping.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
 using namespace impasto;
-using impasto::bench::median_seconds;
 
 namespace {
+
+struct Timing {
+  double wall_s, cpu_s;  // medians over the runs
+};
+
+// Runs fn() `runs` times: the median wall-clock time and the median process CPU time.
+template <typename Fn>
+Timing median_timing(int runs, Fn&& fn) {
+  std::vector<double> wall, cpu;
+  for (int i = 0; i < runs; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
+    fn();
+    cpu.push_back(double(std::clock() - cpu_start) / CLOCKS_PER_SEC);
+    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+}
 
 // Per view: stroke, point and splat counts and the sums of the Combined pass's channels.
 int check(const bench::SamplePainting& painting) {
@@ -74,18 +96,18 @@ int run_benchmark(const bench::SamplePainting& painting, const std::string& view
   const bench::FrameFragments fragments = bench::rasterize_frame(stamped.splats, shading, frame);
 
   ImageRGBA out(frame.width, frame.height);
-  const double sort_over_s = median_seconds(5, [&] { bench::composite_sort_over(fragments, out); });
-  const double depth_offset_s = median_seconds(5, [&] {
+  const Timing sort_over = median_timing(5, [&] { bench::composite_sort_over(fragments, out); });
+  const Timing depth_offset = median_timing(5, [&] {
     bench::composite_depth_offset(fragments, painting.settings.depth_offset_per_stroke, out);
   });
   MixedOrderSettings mixed;
   mixed.paint_order_window = painting.settings.paint_order_window;
   mixed.paint_order_window_growth = painting.settings.paint_order_window_growth;
   mixed.smoothing = painting.settings.smoothing;
-  const double mixed_order_s = median_seconds(5, [&] { bench::composite_mixed_order(fragments, mixed, out); });
+  const Timing mixed_order = median_timing(5, [&] { bench::composite_mixed_order(fragments, mixed, out); });
   RenderSettings frame_settings = painting.settings;
   frame_settings.method = CompositeMethod::MixedOrder;
-  const double mixed_order_frame_s = median_seconds(5, [&] {
+  const Timing mixed_order_frame = median_timing(5, [&] {
     FrameRenderer renderer(camera, painting.strokes, brushes, canvas, frame_settings);
     renderer.render();
   });
@@ -96,10 +118,12 @@ int run_benchmark(const bench::SamplePainting& painting, const std::string& view
   std::printf("sample_splats: %zu\n", stamped.splats.size());
   std::printf("sample_fragments: %zu\n", fragments.fragment_count());
   std::printf("sample_max_fragments_per_pixel: %zu\n", fragments.max_fragments_per_pixel());
-  std::printf("sample_sort_over_s: %.4f\n", sort_over_s);
-  std::printf("sample_depth_offset_s: %.4f\n", depth_offset_s);
-  std::printf("sample_mixed_order_s: %.4f\n", mixed_order_s);
-  std::printf("sample_mixed_order_frame_s: %.4f\n", mixed_order_frame_s);
+  const std::pair<const char*, Timing> timings[] = {{"sort_over", sort_over},
+                                                    {"depth_offset", depth_offset},
+                                                    {"mixed_order", mixed_order},
+                                                    {"mixed_order_frame", mixed_order_frame}};
+  for (const auto& [name, timing] : timings) std::printf("sample_%s_s: %.4f\n", name, timing.wall_s);
+  for (const auto& [name, timing] : timings) std::printf("sample_%s_cpu_s: %.4f\n", name, timing.cpu_s);
   return 0;
 }
 
