@@ -21,7 +21,8 @@ class IMPASTO_PG_render_settings(bpy.types.PropertyGroup):
     fragment_memory_budget_mib: bpy.props.IntProperty(
         name="Fragment Memory",
         description="Memory (MiB) that the per-pixel fragment lists of Mixed Order and Depth "
-                    "Only may take; tiles that would need more are rendered in smaller parts",
+                    "Only may take; tiles that would need more are rendered in smaller parts, "
+                    "a single pixel in depth slices",
         default=2048, min=64, soft_max=16384,
     )
     paint_order_window: bpy.props.FloatProperty(
