@@ -35,12 +35,37 @@ class CanvasField {
   virtual double level_set_clearance(const Vec3& x, double value, double level) const;
 };
 
-// Sphere tracing (Hart 1996) along the ray origin + t * direction for the first t in
-// [t_min, t_max] where f reaches `level`: steps of field.level_set_clearance (by default
-// |f - level| / L) from t_min until
-// |f - level| <= tolerance (scene units). `direction` must have unit length. Returns nothing
-// when the ray leaves [t_min, t_max] or max_steps run out without reaching the level set
-// (the point is then off the level set's silhouette).
+// Where a march along a ray met a level set, or how close it came.
+struct LevelSetMarch {
+  bool hit = false;               // |f - level| <= tolerance at t, within [t_min, t_max]
+  double t = 0.0;                 // the first t found on the level set (hit), else closest_t
+  double closest_t = 0.0;         // t of the smallest |f - level| seen
+  double closest_distance = 0.0;  // that |f - level|, field units
+  int queries = 0;                // field evaluations made
+};
+
+// The first t in [t_min, t_max] where f reaches `level` along origin + t * direction
+// (`direction` of unit length): sphere tracing (Hart 1996), each step the radius
+// field.level_set_clearance around the point (|f - level| / L at least), which never crosses
+// the level set, until |f - level| <= tolerance (field units).
+// Sphere tracing alone converges geometrically, by a factor 1 - cos(θ)/L per step for a ray
+// meeting the level set at angle θ from its normal: at grazing angles, or in sculpted regions
+// (L > 1), it needs hundreds of steps to reach 1e-6. So, where the ray approaches the level
+// set (f - level and ∇f · direction of opposite signs) and the Newton root of the field's
+// tangent along the ray lies within 100 |f - level| of t (a cosine of 0.01), that root is
+// tried. If f has crossed the level there, the root is refined in the bracket (Newton steps
+// from its near end, bisection where they leave it). If not, and the ray still approaches
+// there, it moves there when the two clearance balls overlap (no level set between) or when
+// |f - level| decreased (a faceted proxy at a grazing angle: one facet's root falls short of
+// the next facet). So a level-set feature thinner than 100 |f - level| along the ray can be
+// passed over near where the ray meets the level set, where plain sphere tracing would have
+// crawled to it. max_steps bounds the field evaluations.
+LevelSetMarch march_to_level(const CanvasField& field, const Vec3& origin, const Vec3& direction,
+                             double level, double t_min, double t_max, double tolerance,
+                             int max_steps);
+
+// march_to_level's t when it hits; nothing when the ray leaves [t_min, t_max] or max_steps
+// run out without reaching the level set (the point is then off the level set's silhouette).
 std::optional<double> sphere_trace(const CanvasField& field, const Vec3& origin,
                                    const Vec3& direction, double level, double t_min,
                                    double t_max, double tolerance, int max_steps = 256);

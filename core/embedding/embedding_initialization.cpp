@@ -8,27 +8,14 @@ namespace impasto {
 
 LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double level,
                           const TraceSettings& settings) {
+  const LevelSetMarch march = march_to_level(field, ray.origin, ray.direction, level, ray.t_near,
+                                             ray.t_far, settings.tolerance, settings.max_steps);
   LevelTrace trace;
-  trace.closest_t = ray.t_near;
-  trace.closest_distance = INFINITY;
-  double t = ray.t_near;
-  for (int step = 0; step < settings.max_steps && t <= ray.t_far; ++step) {
-    const Vec3 x = ray.at(t);
-    const double value = field.value(x);
-    const double distance = std::abs(value - level);
-    ++trace.queries;
-    if (!std::isfinite(distance)) break;
-    if (distance < trace.closest_distance) trace.closest_distance = distance, trace.closest_t = t;
-    if (distance <= settings.tolerance) {
-      trace.hit = true;
-      trace.t = t;
-      return trace;
-    }
-    // A ball around the point that the level set cannot enter: |f - level| / L, or larger
-    // where the field knows it is gentle (a sculpted canvas away from its sculpt strokes).
-    t += field.level_set_clearance(x, value, level);
-  }
-  trace.t = trace.closest_t;
+  trace.hit = march.hit;
+  trace.t = march.t;
+  trace.closest_t = march.closest_t;
+  trace.closest_distance = march.closest_distance;
+  trace.queries = march.queries;
   return trace;
 }
 

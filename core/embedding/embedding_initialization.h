@@ -19,14 +19,14 @@ struct LevelTrace {
 
 struct TraceSettings {
   double tolerance = 1e-6;  // |f - level| counted as on the level set, field units
-  // Sphere-tracing steps before the ray counts as a miss. Rays grazing the level set near its
-  // silhouette take hundreds of steps; counted as misses, they get their neighbours' depths
-  // (§3.3.5), and refinement stops chasing the silhouette with them.
+  // Field evaluations before the ray counts as a miss. Hits take a few (the Newton finish of
+  // march_to_level); rays passing just outside the silhouette crawl past it and are counted
+  // as misses, which get their neighbours' depths (§3.3.5).
   int max_steps = 96;
 };
 
-// Sphere tracing (Hart 1996) from ray.t_near in steps of |f - level| / L (L the field's
-// Lipschitz bound) until |f - level| <= tolerance or t passes ray.t_far. Also records the
+// march_to_level (canvas_field.h: sphere tracing from ray.t_near with a Newton finish) until
+// |f - level| <= tolerance or t passes ray.t_far. Also records the
 // closest approach, which the hair and feather tools take as "the closest approximation" of
 // an end point whose ray misses its level (§3.3.5).
 LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double level,

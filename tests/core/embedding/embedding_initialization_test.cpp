@@ -1,9 +1,15 @@
 #include "embedding/embedding_initialization.h"
 
+#include "../canvas/test_meshes.h"
 #include "../test_util.h"
+#include "canvas/proxy_distance.h"
+#include "canvas/sculpted_canvas.h"
 #include "embedding/analytic_fields.h"
 
 #include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
 
 namespace impasto {
 namespace {
@@ -43,6 +49,103 @@ TEST(LevelTraceInit, FindsTheFirstIntersectionAlongTheRay) {
   const double perpendicular = glm::dot(Vec3(0.0) - past.origin, past.direction);
   EXPECT_NEAR(miss.closest_t, perpendicular, 0.2);
   EXPECT_NEAR(miss.closest_distance, glm::length(past.at(perpendicular)) - 1.0, 1e-2);
+}
+
+// The first t > 0 where origin + t d crosses a triangle of `mesh` (Möller-Trumbore over all of
+// them), or infinity.
+double first_mesh_crossing(const ProxyMesh& mesh, const Vec3& origin, const Vec3& d) {
+  double first = INFINITY;
+  for (const ProxyTriangle& tri : mesh.triangles()) {
+    const Vec3 a = mesh.vertices()[size_t(tri[0])], b = mesh.vertices()[size_t(tri[1])],
+               c = mesh.vertices()[size_t(tri[2])];
+    const Vec3 e1 = b - a, e2 = c - a, p = glm::cross(d, e2);
+    const double det = glm::dot(e1, p);
+    if (std::abs(det) < 1e-14) continue;
+    const Vec3 s = origin - a;
+    const double u = glm::dot(s, p) / det;
+    const Vec3 q = glm::cross(s, e1);
+    const double v = glm::dot(d, q) / det;
+    const double t = glm::dot(e2, q) / det;
+    if (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0) first = std::min(first, t);
+  }
+  return first;
+}
+
+// Rays from the camera's distance onto random points of a unit sphere proxy, meeting it at
+// angles whose cosine to the normal is drawn from [cos_low, cos_high].
+std::vector<ViewRay> rays_onto_sphere(std::mt19937& rng, int count, double cos_low, double cos_high) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(cos_low, cos_high);
+  std::vector<ViewRay> rays;
+  for (int i = 0; i < count; ++i) {
+    const Vec3 normal = glm::normalize(Vec3(n(rng), n(rng), n(rng)));
+    Vec3 tangent = glm::cross(normal, Vec3(n(rng), n(rng), n(rng)));
+    tangent = glm::normalize(tangent);
+    const double c = u(rng);
+    const Vec3 direction = -c * normal + std::sqrt(1.0 - c * c) * tangent;
+    rays.push_back({normal - 6.0 * direction, direction, 0.1, 100.0});
+  }
+  return rays;
+}
+
+// A ray meeting the level set at a grazing angle approaches it by a factor 1 - cos θ per
+// sphere-tracing step (1 - cos θ / L on a sculpted canvas): at cos θ = 0.1 that took about 130
+// steps to reach 1e-6, more than the 96 the initialisation allows, and such points (about one
+// in ten on the painted head's skin) fell to the fill rules, off their level.
+TEST(LevelTraceInit, GrazingRaysReachAMeshProxyWithinTheStepBudget) {
+  const ProxyMesh mesh = test::geodesic_sphere(16).mesh();
+  const ProxySignedDistance proxy(mesh);
+  std::mt19937 rng(21);
+  for (const ViewRay& ray : rays_onto_sphere(rng, 60, 0.06, 0.2)) {
+    const double exact = first_mesh_crossing(mesh, ray.origin, ray.direction);
+    ASSERT_TRUE(std::isfinite(exact));
+    const LevelTrace trace = trace_to_level(proxy, ray, 0.0, {});
+    ASSERT_TRUE(trace.hit) << "closest approach " << trace.closest_distance;
+    EXPECT_LE(std::abs(proxy.value(ray.at(trace.t))), TraceSettings().tolerance);
+    // The first crossing, not a later one: within the tolerance's reach along the ray.
+    EXPECT_NEAR(trace.t, exact, 2.0 * TraceSettings().tolerance / 0.06);
+  }
+}
+
+TEST(LevelTraceInit, SculptedMeshProxyIsReachedWithoutCrossingTheLevelSet) {
+  auto proxy = std::make_shared<const ProxySignedDistance>(test::geodesic_sphere(16).mesh());
+  SculptedCanvas canvas(proxy);
+  // Two strong outward strokes over the pole at +z (Lipschitz bound well above 1).
+  for (double radius : {0.3, 0.35}) {
+    SculptStroke stroke;
+    for (int i = 0; i < 6; ++i) {
+      const Vec3 d = glm::normalize(Vec3(0.08 * (i - 2.5), 0.0, 1.0));
+      stroke.points.push_back((1.0 - proxy->value(d)) * d);
+    }
+    stroke.radius = radius;
+    stroke.strength = 0.5;
+    canvas.add_sculpt_stroke(stroke);
+  }
+  ASSERT_GT(canvas.lipschitz_bound(), 2.0);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.12, 0.6);
+  int hits = 0;
+  for (int i = 0; i < 60; ++i) {
+    // Onto the bump: towards a point inside it near the pole (so the ray must cross), at
+    // angles with cosine 0.12 to 0.6 to +z.
+    const Vec3 target(0.1 * n(rng), 0.1 * n(rng), 0.9);
+    ASSERT_LT(canvas.value(target), 0.0);
+    const double c = u(rng);
+    const Vec3 side = glm::normalize(Vec3(n(rng), n(rng), 0.0));
+    const Vec3 direction = -c * Vec3(0, 0, 1) + std::sqrt(1.0 - c * c) * side;
+    const ViewRay ray{target - 5.0 * direction, direction, 0.1, 100.0};
+    for (double level : {0.0, 0.02}) {
+      const LevelTrace trace = trace_to_level(canvas, ray, level, {});
+      ASSERT_TRUE(trace.hit) << "ray " << i << " level " << level;
+      ++hits;
+      EXPECT_LE(std::abs(canvas.value(ray.at(trace.t)) - level), TraceSettings().tolerance);
+      // Nothing before t is on the other side of the level set.
+      for (double t = ray.t_near; t < trace.t - 1e-4; t += 2e-3)
+        EXPECT_GT(canvas.value(ray.at(t)), level - 1e-7) << "ray " << i << " at " << t;
+    }
+  }
+  EXPECT_EQ(hits, 120);
 }
 
 TEST(LevelTraceInit, MissedRunsCopyOrInterpolateTheirNeighbours) {
