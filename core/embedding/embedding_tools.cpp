@@ -324,12 +324,23 @@ EmbeddingResult embed_cross_level(const CanvasField& field, const Camera& camera
   return result;
 }
 
+// Consecutive misses from which a piece counts as leaving the silhouette (fewer: rays grazing
+// an outline, whose points must still converge onto the level).
+constexpr size_t kOffSilhouetteRun = 8;
+
+size_t longest_miss_run(const std::vector<StrokeSample>& piece) {
+  size_t longest = 0, run = 0;
+  for (const StrokeSample& s : piece) longest = std::max(longest, run = s.trace.hit ? 0 : run + 1);
+  return longest;
+}
+
 }  // namespace
 
 EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
                                 const PaintedStroke& stroke, const LevelSetTool& tool) {
   check_finite(tool.level, "level");
   check_finite(tool.offset_amplitude, "offset_amplitude");
+  check_weight(tool.off_silhouette_relative_decrease, "off_silhouette_relative_decrease");
   check_weight(tool.level_weight, "level_weight");
   check_weight(tool.angle_weight, "angle_weight");
   check_weight(tool.length_weight, "length_weight");
@@ -369,6 +380,9 @@ EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
     // (Coarse-to-fine starts, as for hair, did not help here: the off-silhouette runs take
     // as many iterations on every level.)
     std::vector<bool> free(n, true);
+    SolverSettings solver = tool.solver;
+    if (longest_miss_run(piece) >= kOffSilhouetteRun)
+      solver.relative_decrease = std::max(solver.relative_decrease, tool.off_silhouette_relative_decrease);
     if (tool.silhouette_margin >= 0 && tool.offset_mode != LevelOffsetMode::PerPoint) {
       // Points from the nearest miss, forwards then backwards; no miss: all stay free.
       std::vector<long> from_miss(n, long(n) + tool.silhouette_margin + 1);
@@ -380,7 +394,7 @@ EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
           if (from_miss[i] > tool.silhouette_margin) free[i] = false, terms.level_weight[i] = 0.0;
     }
     result.strokes.push_back(solve_and_emit(field, camera, piece, initial_depths(piece),
-                                            std::move(free), std::move(terms), tool.solver,
+                                            std::move(free), std::move(terms), solver,
                                             stroke.width_px, &result.stats));
   }
   return result;

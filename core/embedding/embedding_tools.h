@@ -80,6 +80,13 @@ struct LevelSetTool {
   // bulk of the field queries of a full solve, and its slow convergence is off the silhouette).
   // Negative: always solve for every point. Per-point offsets always solve for every point.
   int silhouette_margin = 12;
+  // The relative-decrease stop of `solver` for a piece with a run of 8 or more points off the
+  // silhouette (when larger than solver.relative_decrease). There E_level keeps the irreducible residuals
+  // (f - l)² of the points' closest approaches and the angle term is quartic near straight: E
+  // is flat, and beyond about 1e-5 the iterations only straighten the curve by a few degrees
+  // (and cost the most field queries of any stroke: every off-silhouette point is queried per
+  // iteration). The points inside the silhouette converge long before.
+  double off_silhouette_relative_decrease = 1e-5;
   bool refine = true;
   RefinementSettings refinement;
   TraceSettings trace;
