@@ -330,6 +330,10 @@ TEST(EmbeddingInput, BadValuesAreRejectedWithAClearError) {
   bad_level.level = INFINITY;
   EXPECT_THROW(embed_level_set(sphere, camera, painted_line({100, 100}, {200, 120}, 5), bad_level),
                std::invalid_argument);
+  LevelSetTool bad_stop;
+  bad_stop.off_silhouette_relative_decrease = -1e-5;
+  EXPECT_THROW(embed_level_set(sphere, camera, painted_line({100, 100}, {200, 120}, 5), bad_stop),
+               std::invalid_argument);
 }
 
 }  // namespace
