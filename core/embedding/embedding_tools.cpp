@@ -384,14 +384,14 @@ EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
     if (longest_miss_run(piece) >= kOffSilhouetteRun)
       solver.relative_decrease = std::max(solver.relative_decrease, tool.off_silhouette_relative_decrease);
     if (tool.silhouette_margin >= 0 && tool.offset_mode != LevelOffsetMode::PerPoint) {
-      // Points from the nearest miss, forwards then backwards; no miss: all stay free.
+      // Points from the nearest miss, forwards then backwards; no miss: every point is farther
+      // than the margin, and the piece keeps its traced depths.
       std::vector<long> from_miss(n, long(n) + tool.silhouette_margin + 1);
       for (size_t i = 0; i < n; ++i)
         from_miss[i] = !piece[i].trace.hit ? 0 : i > 0 ? from_miss[i - 1] + 1 : from_miss[i];
       for (size_t i = n - 1; i-- > 0;) from_miss[i] = std::min(from_miss[i], from_miss[i + 1] + 1);
-      if (from_miss[0] <= long(n))
-        for (size_t i = 0; i < n; ++i)
-          if (from_miss[i] > tool.silhouette_margin) free[i] = false, terms.level_weight[i] = 0.0;
+      for (size_t i = 0; i < n; ++i)
+        if (from_miss[i] > tool.silhouette_margin) free[i] = false, terms.level_weight[i] = 0.0;
     }
     result.strokes.push_back(solve_and_emit(field, camera, piece, initial_depths(piece),
                                             std::move(free), std::move(terms), solver,

@@ -78,6 +78,10 @@ struct LevelSetTool {
   // within `silhouette_margin` points of them are solved for; the others keep their traced
   // depth, where E_level is already 0 and the angle term's pull is negligible (they are the
   // bulk of the field queries of a full solve, and its slow convergence is off the silhouette).
+  // A piece entirely inside the silhouette therefore keeps its traced depths: the direct
+  // projection that E_level alone gives there (§3.3.3; the angle term is for silhouette
+  // crossings). Solved, the angle term pulled short hand-jittered dabs off the level, by up to
+  // 1e-2 on the painted head (unit size) and on 40 % of its skin points by more than 2e-3.
   // Negative: always solve for every point. Per-point offsets always solve for every point.
   int silhouette_margin = 12;
   // The relative-decrease stop of `solver` for a piece with a run of 8 or more points off the

@@ -1,6 +1,8 @@
 #include "embedding/embedding_tools.h"
 
+#include "../canvas/test_meshes.h"
 #include "../test_util.h"
+#include "canvas/proxy_distance.h"
 #include "embedding/analytic_fields.h"
 
 #include <gtest/gtest.h>
@@ -76,6 +78,36 @@ TEST(LevelSetTool, PointsInsideTheSilhouetteLieOnTheLevel) {
       for (const Vec3& p : result.strokes[0].position)
         EXPECT_LE(std::abs(sphere.value(p) - level), 1e-3 * sphere.radius());
     }
+}
+
+// Short dabs with the hand's jitter (a quarter pixel), as the painted head's skin is painted,
+// on a mesh proxy: every point inside the silhouette stays on its level. (Solved with the
+// angle term, the jitter pulled whole dabs off the level by up to 1e-2 of the proxy's size.)
+TEST(LevelSetTool, JitteredDabsInsideTheSilhouetteStayOnTheLevel) {
+  const ProxySignedDistance proxy(test::geodesic_sphere(16, 1.0, 0.05).mesh());
+  const Camera camera = front_camera();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> jitter(0.0, 0.25);
+  for (int dab = 0; dab < 40; ++dab) {
+    PaintedStroke stroke;
+    const Vec2 start(120.0 + 80.0 * u(rng), 80.0 + 80.0 * u(rng));
+    const double angle = 6.283185307179586 * u(rng), length = 15.0 + 25.0 * u(rng);
+    const int n = 6 + dab % 5;
+    for (int i = 0; i < n; ++i) {
+      const double f = double(i) / (n - 1);
+      stroke.pixel.push_back(start + f * length * Vec2(std::cos(angle), std::sin(angle)) +
+                             Vec2(jitter(rng), jitter(rng)));
+    }
+    for (double level : {0.0, 0.012}) {
+      LevelSetTool tool;
+      tool.level = level;
+      const EmbeddingResult result = embed_level_set(proxy, camera, stroke, tool);
+      expect_projects_back(camera, result, stroke.width_px);
+      for (const EmbeddedStroke& s : result.strokes)
+        for (const Vec3& p : s.position) EXPECT_LE(std::abs(proxy.value(p) - level), 1e-3) << "dab " << dab;
+    }
+  }
 }
 
 TEST(LevelSetTool, EveryPointProjectsBackFromRandomCameras) {
