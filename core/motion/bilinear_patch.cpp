@@ -41,18 +41,23 @@ int intersect_bilinear_patch(const BilinearPatch& patch, const PatchRay& ray, do
   };
   const Vec2 q00 = project(patch.p00), q01 = project(patch.p01), q10 = project(patch.p10),
              q11 = project(patch.p11);
-  // The patch lies in the convex hull of its corners: no hit if 0 is outside their box.
-  if ((q00.x > 0 && q01.x > 0 && q10.x > 0 && q11.x > 0) ||
-      (q00.x < 0 && q01.x < 0 && q10.x < 0 && q11.x < 0) ||
-      (q00.y > 0 && q01.y > 0 && q10.y > 0 && q11.y > 0) ||
-      (q00.y < 0 && q01.y < 0 && q10.y < 0 && q11.y < 0))
+  // The patch lies in the convex hull of its corners: no hit if 0 is outside their box, or
+  // outside their box in the frame turned by 45 degrees (x + y, x - y), which is tighter for
+  // the thin diagonal patches of edges moving across their own direction.
+  const auto all_on_one_side = [](double a, double b, double c, double d) {
+    return (a > 0 && b > 0 && c > 0 && d > 0) || (a < 0 && b < 0 && c < 0 && d < 0);
+  };
+  if (all_on_one_side(q00.x, q01.x, q10.x, q11.x) || all_on_one_side(q00.y, q01.y, q10.y, q11.y) ||
+      all_on_one_side(q00.x + q00.y, q01.x + q01.y, q10.x + q10.y, q11.x + q11.y) ||
+      all_on_one_side(q00.x - q00.y, q01.x - q01.y, q10.x - q10.y, q11.x - q11.y))
     return 0;
   const Vec2 A = q00, B = q10 - q00, C = q01 - q00, D = q11 - q10 - q01 + q00;
   // For fixed s the map is affine in r: (A + s C) + r (B + s D) = 0 has a solution iff the two
   // vectors are parallel: (A + s C) x (B + s D) = 0, a quadratic a s^2 + b s + c = 0.
   const double a = cross2(C, D), b = cross2(A, D) + cross2(C, B), c = cross2(A, B);
-  const double scale = std::max({glm::length(A), glm::length(B), glm::length(C), glm::length(D)});
-  const double tiny = 1e-15 * scale * scale;
+  // 1e-15 times the squared size of the projected patch (no square roots needed).
+  const double tiny =
+      1e-15 * std::max({glm::dot(A, A), glm::dot(B, B), glm::dot(C, C), glm::dot(D, D)});
   double roots[2];
   int root_count = 0;
   if (std::abs(a) <= tiny) {

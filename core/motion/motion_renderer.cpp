@@ -9,6 +9,7 @@
 #include <cmath>
 #include <exception>
 #include <future>
+#include <limits>
 #include <stdexcept>
 
 namespace impasto {
@@ -22,12 +23,22 @@ PixelRect checked_window(const Camera& camera, PixelRect window) {
   return window;
 }
 
-// The per-thread buffers of one ray.
+// The sample intervals of `tao` that cover the times [begin, end]; {0, -1} when none do.
+std::pair<int, int> intervals_covering(const TimeAggregateObject& tao, double begin, double end) {
+  if (!(end >= begin) || end < tao.time_begin() || begin > tao.time_end()) return {0, -1};
+  return {tao.interval_at(std::max(begin, tao.time_begin())),
+          tao.interval_at(std::min(end, tao.time_end()))};
+}
+
+// The per-thread buffers of one ray, and of the pixel's needs.
 struct RayWorkspace {
   std::vector<TaoHit> hits;
   std::vector<std::vector<TraceSegment>> segments;  // per object
+  std::vector<FragmentTimes> times;
   std::vector<TraceFragment> fragments;
   std::vector<CoverageFragment> emitted;
+  std::vector<std::pair<int, int>> intervals;  // per object, this pixel's
+  std::vector<uint8_t> active;                 // per effect (flat), this pixel's
 };
 }  // namespace
 
@@ -66,11 +77,7 @@ MotionRenderer::MotionRenderer(const Camera& camera, std::vector<MotionObject> o
     for (const MotionEffect& e : o.effects) occluded |= e.include_occluded;
     include_occluded_.push_back(occluded);
     const TimeAggregateObject& tao = *o.tao;
-    if (needed_end_ < tao.time_begin() || needed_begin_ > tao.time_end())
-      needed_intervals_.push_back({0, -1});  // nothing of this object is needed
-    else
-      needed_intervals_.push_back({tao.interval_at(std::max(needed_begin_, tao.time_begin())),
-                                   tao.interval_at(std::min(needed_end_, tao.time_end()))});
+    needed_intervals_.push_back(intervals_covering(tao, needed_begin_, needed_end_));
   }
   const PixelRect& w = grid_.window();
   color_ = ImageRGBA(w.width, w.height, settings.background);
@@ -79,10 +86,89 @@ MotionRenderer::MotionRenderer(const Camera& camera, std::vector<MotionObject> o
 
 MotionRenderer::~MotionRenderer() = default;
 
+namespace {
+// One byte per triangle of `tao`: 1 where speed lines `e` may emit. Algorithm 5 measures the
+// distance from a seed to a fragment's path over the reference configuration, which stays inside
+// the fragment's triangle: a triangle whose reference box, padded by the line width, holds no
+// seed cannot emit (run_motion_effect tests the same padded box around each fragment's path).
+std::vector<uint8_t> speed_line_triangles(const TimeAggregateObject& tao, const MotionEffect& e) {
+  const auto& triangles = tao.triangles();
+  std::vector<uint8_t> near_seed(triangles.size(), 0);
+  for (size_t f = 0; f < triangles.size(); ++f) {
+    const auto& t = triangles[f];
+    const Vec3 lo = glm::min(glm::min(tao.reference_position(t[0]), tao.reference_position(t[1])),
+                             tao.reference_position(t[2])) - Vec3(e.line_width);
+    const Vec3 hi = glm::max(glm::max(tao.reference_position(t[0]), tao.reference_position(t[1])),
+                             tao.reference_position(t[2])) + Vec3(e.line_width);
+    for (int v : e.seed_vertices) {
+      const Vec3& seed = tao.reference_position(v);
+      if (!glm::any(glm::lessThan(seed, lo)) && !glm::any(glm::greaterThan(seed, hi))) near_seed[f] = 1;
+    }
+  }
+  return near_seed;
+}
+
+// The pixels of `window` (row-major bytes, 1 = may emit) where speed lines `e` of `tao` can emit
+// a fragment: one lies on a triangle of `near_seed` (speed_line_triangles) during an interval
+// that reaches the effect's times; while the TAO sweeps that triangle linearly over the interval
+// it stays in the convex hull of the triangle's six vertex positions, whose projection lies in
+// the screen box of their projected pixels. The boxes, one pixel wider for the sub-pixel rays,
+// are filled; a vertex behind a perspective camera fills the whole window.
+std::vector<uint8_t> speed_line_mask(const Camera& camera, const PixelRect& window,
+                                     const TimeAggregateObject& tao, const MotionEffect& e,
+                                     const std::vector<uint8_t>& near_seed) {
+  std::vector<uint8_t> mask(size_t(window.width) * size_t(window.height), 0);
+  // The center times a fragment may have: time_begin <= t <= time_end, time - t < line_length;
+  // one interval more on each side keeps fragments that end exactly at an interval's end.
+  const auto [first_covered, last_covered] =
+      intervals_covering(tao, std::max(e.time_begin, e.time - e.line_length), e.time_end);
+  if (first_covered > last_covered) return mask;
+  const int first = std::max(0, first_covered - 1);
+  const int last = std::min(tao.sample_count() - 2, last_covered + 1);
+  const auto& triangles = tao.triangles();
+  for (size_t f = 0; f < triangles.size(); ++f) {
+    if (!near_seed[f]) continue;
+    const auto& t = triangles[f];
+    for (int i = first; i <= last; ++i) {
+      Vec2 box_lo(std::numeric_limits<double>::infinity()), box_hi(-box_lo);
+      for (int sample = i; sample <= i + 1; ++sample)
+        for (int c = 0; c < 3; ++c) {
+          const ScreenPoint p = camera.project(tao.position(sample, t[size_t(c)]));
+          if ((camera.perspective() && !(p.depth > 0.0)) || !std::isfinite(p.pixel.x) ||
+              !std::isfinite(p.pixel.y)) {
+            std::fill(mask.begin(), mask.end(), uint8_t(1));
+            return mask;
+          }
+          box_lo = glm::min(box_lo, p.pixel);
+          box_hi = glm::max(box_hi, p.pixel);
+        }
+      const int x0 = std::max(window.x0, int(std::floor(box_lo.x)) - 1);
+      const int x1 = std::min(window.x1() - 1, int(std::floor(box_hi.x)) + 1);
+      const int y0 = std::max(window.y0, int(std::floor(box_lo.y)) - 1);
+      const int y1 = std::min(window.y1() - 1, int(std::floor(box_hi.y)) + 1);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x)
+          mask[size_t(y - window.y0) * size_t(window.width) + size_t(x - window.x0)] = 1;
+    }
+  }
+  return mask;
+}
+}  // namespace
+
 void MotionRenderer::prepare() {
   if (intersectors_.size() == objects_.size()) return;
   intersectors_.clear();
   for (const MotionObject& o : objects_) intersectors_.push_back(std::make_unique<TaoIntersector>(*o.tao));
+  effect_masks_.clear();
+  effect_triangles_.clear();
+  for (const MotionObject& o : objects_)
+    for (const MotionEffect& e : o.effects) {
+      const bool lines = e.kind == MotionEffectKind::SpeedLines;
+      effect_triangles_.push_back(lines ? speed_line_triangles(*o.tao, e) : std::vector<uint8_t>{});
+      effect_masks_.push_back(lines ? speed_line_mask(camera_, grid_.window(), *o.tao, e,
+                                                      effect_triangles_.back())
+                                    : std::vector<uint8_t>{});
+    }
 }
 
 size_t MotionRenderer::memory_bytes() const {
@@ -103,7 +189,23 @@ struct NeededTimes {
   double begin, end;
   const std::vector<std::pair<int, int>>& intervals;
   const std::vector<bool>& include_occluded;  // per object: some effect reads hidden fragments
+  // Null: every fragment of the needed cells is kept (hidden ones without surface properties
+  // unless their object reads them). Else, one byte per effect of every object in order: only
+  // the fragments that an active effect can read are kept, evaluated.
+  const uint8_t* active = nullptr;
+  const std::vector<std::vector<uint8_t>>* effect_triangles = nullptr;  // per effect, or empty
 };
+
+// Whether effect `e` (with triangle filter `triangles`, empty = all) can read fragment `f` of
+// triangle `triangle`: every effect reads only fragments that overlap its time range
+// (effect_time_range), speed lines only those on triangles near their seeds.
+bool effect_reads(const MotionEffect& e, const std::vector<uint8_t>& triangles,
+                  const FragmentTimes& f, int triangle) {
+  if (!(e.include_occluded || f.visible)) return false;
+  const auto [begin, end] = effect_time_range(e);
+  if (f.time1 < begin || f.time0 > end) return false;
+  return triangles.empty() || triangles[size_t(triangle)] != 0;
+}
 
 void collect_fragments(const Camera& camera, const std::vector<MotionObject>& objects,
                        const std::vector<std::unique_ptr<TaoIntersector>>& intersectors,
@@ -112,6 +214,7 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
   Vec3 origin;
   camera_ray(camera, pixel, origin, direction);
   w.fragments.clear();
+  w.times.clear();
   w.segments.resize(objects.size());
   for (size_t k = 0; k < objects.size(); ++k) {
     w.segments[k].clear();
@@ -121,17 +224,30 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
     intersectors[k]->intersect_all(origin, direction, camera.clip_start(), camera.clip_end(),
                                    w.hits, first_interval, last_interval);
     if (w.hits.empty()) continue;
-    w.segments[k] = build_trace_segments(*objects[k].tao, w.hits);
-    resample_trace_segments(*objects[k].tao, w.segments[k], origin, direction, time_step, int(k),
-                            w.fragments, needed.begin, needed.end, /*evaluate=*/false);
+    build_trace_segments(*objects[k].tao, w.hits, w.segments[k]);
+    resample_trace_times(w.segments[k], time_step, int(k), w.times, needed.begin, needed.end);
   }
-  if (w.fragments.empty()) return;
-  mark_visible_fragments(w.fragments, time_step);
+  if (w.times.empty()) return;
+  mark_visible_times(w.times, time_step);
   // Surface properties only where an effect will read them.
-  for (TraceFragment& f : w.fragments)
-    if (f.visible || needed.include_occluded[size_t(f.object)])
-      evaluate_fragment(*objects[size_t(f.object)].tao, w.segments[size_t(f.object)][size_t(f.segment)],
-                        origin, direction, f);
+  size_t first_effect = 0;  // flat index of the current object's first effect
+  int object = 0;
+  for (const FragmentTimes& t : w.times) {
+    for (; object < t.object; ++object) first_effect += objects[size_t(object)].effects.size();
+    const TimeAggregateObject& tao = *objects[size_t(t.object)].tao;
+    const TraceSegment& segment = w.segments[size_t(t.object)][size_t(t.segment)];
+    const bool evaluate = t.visible || needed.include_occluded[size_t(t.object)];
+    if (needed.active) {
+      const std::vector<MotionEffect>& effects = objects[size_t(t.object)].effects;
+      bool read = false;
+      for (size_t e = 0; e < effects.size() && !read; ++e)
+        read = needed.active[first_effect + e] &&
+               effect_reads(effects[e], (*needed.effect_triangles)[first_effect + e], t,
+                            segment.triangle);
+      if (!read) continue;
+    }
+    w.fragments.push_back(make_trace_fragment(tao, segment, t, origin, direction, evaluate));
+  }
 }
 }  // namespace
 
@@ -146,18 +262,58 @@ std::vector<TraceFragment> MotionRenderer::trace_fragments(const Vec2& pixel) co
 }
 
 namespace {
-// Runs every object's effect stack on the ray's fragments (grouped by object, in object order).
+// Which effects can emit at the full-frame pixel (x, y) (w.active, one byte per effect of every
+// object in order; effects without a mask everywhere, speed lines where their mask says so, all
+// of them outside the window), and the times those read: [begin, end] and per object the
+// intervals covering them (w.intervals). Visibility compares the fragments of every object, so
+// every object is traced over the union of the active effects' times.
+void pixel_needs(const std::vector<MotionObject>& objects,
+                 const std::vector<std::vector<uint8_t>>& effect_masks, const PixelRect& window,
+                 int x, int y, RayWorkspace& w, double& begin, double& end) {
+  const bool inside = x >= window.x0 && x < window.x1() && y >= window.y0 && y < window.y1();
+  const size_t pixel = inside ? size_t(y - window.y0) * size_t(window.width) + size_t(x - window.x0) : 0;
+  w.active.clear();
+  begin = std::numeric_limits<double>::infinity();
+  end = -begin;
+  size_t flat = 0;
+  for (const MotionObject& o : objects)
+    for (const MotionEffect& e : o.effects) {
+      const std::vector<uint8_t>& mask = effect_masks[flat++];
+      const bool active = !inside || mask.empty() || mask[pixel] != 0;
+      w.active.push_back(active);
+      if (!active) continue;
+      const auto [b, e_end] = effect_time_range(e);
+      begin = std::min(begin, b);
+      end = std::max(end, e_end);
+    }
+  w.intervals.clear();
+  for (const MotionObject& o : objects) w.intervals.push_back(intervals_covering(*o.tao, begin, end));
+}
+
+// Runs every object's effect stack on the ray's fragments (grouped by object, in object order);
+// `active` (one byte per effect of every object in order, or null for all) skips effects that
+// cannot emit here.
 void run_effects(const std::vector<MotionObject>& objects, const std::vector<TraceFragment>& fragments,
-                 const Vec3& direction, std::vector<CoverageFragment>& emitted) {
+                 const Vec3& direction, std::vector<CoverageFragment>& emitted,
+                 const uint8_t* active = nullptr) {
+  thread_local std::vector<size_t> first_effect;  // flat index of each object's first effect
+  first_effect.clear();
+  size_t flat = 0;
+  if (active)
+    for (const MotionObject& o : objects) {
+      first_effect.push_back(flat);
+      flat += o.effects.size();
+    }
   const TraceFragment* run = fragments.data();
   const TraceFragment* const all_end = run + fragments.size();
   while (run != all_end) {
     const TraceFragment* run_end = run;
     while (run_end != all_end && run_end->object == run->object) ++run_end;
     const MotionObject& object = objects[size_t(run->object)];
-    for (const MotionEffect& e : object.effects)
-      run_motion_effect(e, *object.tao, object.shader, FragmentSpan(run, run_end), direction,
-                        emitted);
+    for (size_t k = 0; k < object.effects.size(); ++k)
+      if (!active || active[first_effect[size_t(run->object)] + k])
+        run_motion_effect(object.effects[k], *object.tao, object.shader,
+                          FragmentSpan(run, run_end), direction, emitted);
     run = run_end;
   }
 }
@@ -168,10 +324,13 @@ std::vector<CoverageFragment> MotionRenderer::coverage_fragments(const Vec2& pix
     throw std::logic_error("MotionRenderer::prepare() must run first");
   RayWorkspace w;
   Vec3 direction;
+  double begin, end;
+  pixel_needs(objects_, effect_masks_, grid_.window(), int(std::floor(pixel.x)),
+              int(std::floor(pixel.y)), w, begin, end);
   collect_fragments(camera_, objects_, intersectors_, time_step_,
-                    {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel, w,
-                    direction);
-  run_effects(objects_, w.fragments, direction, w.emitted);
+                    {begin, end, w.intervals, include_occluded_, w.active.data(), &effect_triangles_},
+                    pixel, w, direction);
+  run_effects(objects_, w.fragments, direction, w.emitted, w.active.data());
   return w.emitted;
 }
 
@@ -182,15 +341,19 @@ CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
   const int n = rays_per_side_;
   Vec4 sum(0.0);
   double depth = kEmptyDepth;
+  double begin, end;
+  pixel_needs(objects_, effect_masks_, grid_.window(), x, y, w, begin, end);
+  if (!(end >= begin)) return {settings_.background, depth};  // no effect can emit here
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const Vec2 pixel(x + (i + 0.5) / n, y + (j + 0.5) / n);
       Vec3 direction;
       collect_fragments(camera_, objects_, intersectors_, time_step_,
-                        {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel,
-                        w, direction);
+                        {begin, end, w.intervals, include_occluded_, w.active.data(),
+                         &effect_triangles_},
+                        pixel, w, direction);
       w.emitted.clear();
-      run_effects(objects_, w.fragments, direction, w.emitted);
+      run_effects(objects_, w.fragments, direction, w.emitted, w.active.data());
       const CoveragePixel p = composite_coverage(w.emitted, kEmptyDepth);
       sum += Vec4(p.rgba);
       depth = std::min(depth, p.depth);

@@ -12,6 +12,7 @@
 #include "motion/tao_intersector.h"
 #include "motion/time_aggregate_object.h"
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -91,6 +92,14 @@ class MotionRenderer {
   std::vector<bool> include_occluded_;
   int rays_per_side_ = 1;
   std::vector<std::unique_ptr<TaoIntersector>> intersectors_;
+  // Per effect of every object in order (built by prepare()): window-sized bytes, 1 where the
+  // effect can emit (speed lines: near the screen paths of the triangles around its seeds), or
+  // empty for an effect that may emit anywhere. Other pixels skip the effect and the times only
+  // it reads.
+  std::vector<std::vector<uint8_t>> effect_masks_;
+  // Per effect likewise: one byte per triangle of its object, 1 where it can emit (speed lines:
+  // triangles near a seed), or empty for all triangles.
+  std::vector<std::vector<uint8_t>> effect_triangles_;
   ImageRGBA color_;
   ImageFloat depth_;
 };

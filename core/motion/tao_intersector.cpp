@@ -12,12 +12,23 @@
 
 namespace impasto {
 
+// The TAO is cut along time into chunks of kChunkSamples samples, one Embree scene each:
+// chunk c holds the triangles of samples [first_sample, first_sample + kChunkSamples) and the
+// patches of the intervals that start there. A query restricted to some intervals (an instant
+// render, a blur's shutter) then traverses only the chunks it needs, not the whole motion.
+constexpr int kChunkSamples = 8;
+
+struct PatchChunk {
+  const TimeAggregateObject* tao;
+  int first_interval;
+};
+
 struct TaoIntersector::Impl {
   RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
+  std::vector<RTCScene> chunks;          // chunk c starts at sample c * kChunkSamples
+  std::vector<PatchChunk> patch_chunks;  // the patch geometries' user data, one per chunk
   std::vector<float> vertices;  // N_t * N_V float3, plus padding Embree may read past the end
   std::atomic<long long> embree_bytes{0};
-  unsigned patch_geometry = 0;
 };
 
 namespace {
@@ -30,6 +41,7 @@ struct CollectContext {
   PatchRay patch_ray;
   double t_min, t_max;
   int first_interval, last_interval;
+  int chunk_first_sample;  // sample of the chunk scene being traversed (its geometry ID 0)
   std::vector<TaoHit>* hits;
 };
 
@@ -45,7 +57,7 @@ void triangle_filter(const RTCFilterFunctionNArguments* args) {
   args->valid[0] = 0;  // never accept: every primitive along the ray must be visited
   const auto* c = reinterpret_cast<const CollectContext*>(args->context);
   const TimeAggregateObject& tao = *c->tao;
-  const int sample = int(RTCHitN_geomID(args->hit, args->N, 0));
+  const int sample = c->chunk_first_sample + int(RTCHitN_geomID(args->hit, args->N, 0));
   if (sample < c->first_interval || sample > c->last_interval + 1) return;
   const int triangle = int(RTCHitN_primID(args->hit, args->N, 0));
   const auto& t = tao.triangles()[size_t(triangle)];
@@ -83,9 +95,11 @@ BilinearPatch edge_patch(const TimeAggregateObject& tao, int interval, int edge)
 }
 
 void patch_bounds(const RTCBoundsFunctionArguments* args) {
-  const auto& tao = *static_cast<const TimeAggregateObject*>(args->geometryUserPtr);
+  const auto& chunk = *static_cast<const PatchChunk*>(args->geometryUserPtr);
+  const TimeAggregateObject& tao = *chunk.tao;
   const int edges = tao.edge_count();
-  const BilinearPatch p = edge_patch(tao, int(args->primID) / edges, int(args->primID) % edges);
+  const BilinearPatch p = edge_patch(tao, chunk.first_interval + int(args->primID) / edges,
+                                     int(args->primID) % edges);
   Vec3 lo = glm::min(glm::min(p.p00, p.p01), glm::min(p.p10, p.p11));
   Vec3 hi = glm::max(glm::max(p.p00, p.p01), glm::max(p.p10, p.p11));
   // The patch is tested in double precision; pad the float box so that it stays conservative.
@@ -103,7 +117,8 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const CollectContext*>(args->context);
   const TimeAggregateObject& tao = *c->tao;
   const int edges = tao.edge_count();
-  const int interval = int(args->primID) / edges, edge = int(args->primID) % edges;
+  const int local_interval = int(args->primID) / edges, edge = int(args->primID) - local_interval * edges;
+  const int interval = static_cast<const PatchChunk*>(args->geometryUserPtr)->first_interval + local_interval;
   if (interval < c->first_interval || interval > c->last_interval) return;
   PatchHit found[2];
   const int n = intersect_bilinear_patch(edge_patch(tao, interval, edge), c->patch_ray,
@@ -124,10 +139,6 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
   m.device = rtcNewDevice(nullptr);
   if (!m.device) throw std::runtime_error("Embree device creation failed");
   rtcSetDeviceMemoryMonitorFunction(m.device, count_embree_bytes, &m.embree_bytes);
-  m.scene = rtcNewScene(m.device);
-  rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_COMPACT | RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_LOW);
-
   const size_t n_v = size_t(tao.vertex_count());
   m.vertices.resize(size_t(tao.sample_count()) * n_v * 3 + 4);
   for (int i = 0; i < tao.sample_count(); ++i)
@@ -136,32 +147,51 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
       float* out = &m.vertices[(size_t(i) * n_v + j) * 3];
       out[0] = float(p.x), out[1] = float(p.y), out[2] = float(p.z);
     }
-  // One triangle geometry per sample: geometry ID = sample index.
-  for (int i = 0; i < tao.sample_count(); ++i) {
-    RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, m.vertices.data(),
-                               size_t(i) * n_v * 3 * sizeof(float), 3 * sizeof(float), n_v);
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                               tao.triangles().data(), 0, 3 * sizeof(int),
-                               size_t(tao.triangle_count()));
-    rtcSetGeometryIntersectFilterFunction(g, triangle_filter);
-    rtcCommitGeometry(g);
-    const unsigned id = rtcAttachGeometry(m.scene, g);
-    rtcReleaseGeometry(g);
-    if (id != unsigned(i)) throw std::runtime_error("Embree geometry IDs are not sequential");
+  const int chunk_count = (tao.sample_count() + kChunkSamples - 1) / kChunkSamples;
+  m.patch_chunks.reserve(size_t(chunk_count));  // stable addresses: Embree keeps pointers
+  for (int chunk = 0; chunk < chunk_count; ++chunk) {
+    const int first = chunk * kChunkSamples;
+    const int end = std::min(first + kChunkSamples, tao.sample_count());
+    RTCScene scene = rtcNewScene(m.device);
+    m.chunks.push_back(scene);
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_COMPACT | RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
+    // One triangle geometry per sample: geometry ID = sample - first.
+    for (int i = first; i < end; ++i) {
+      RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                 m.vertices.data(), size_t(i) * n_v * 3 * sizeof(float),
+                                 3 * sizeof(float), n_v);
+      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                 tao.triangles().data(), 0, 3 * sizeof(int),
+                                 size_t(tao.triangle_count()));
+      rtcSetGeometryIntersectFilterFunction(g, triangle_filter);
+      rtcCommitGeometry(g);
+      const unsigned id = rtcAttachGeometry(scene, g);
+      rtcReleaseGeometry(g);
+      if (id != unsigned(i - first))
+        throw std::runtime_error("Embree geometry IDs are not sequential");
+    }
+    // The swept edges of the intervals starting in this chunk: primitive ID =
+    // (interval - first) * N_E + edge.
+    const int intervals = std::min(end, tao.sample_count() - 1) - first;
+    if (intervals <= 0) {
+      rtcCommitScene(scene);
+      continue;
+    }
+    m.patch_chunks.push_back({&tao, first});
+    PatchChunk* user = &m.patch_chunks.back();
+    RTCGeometry patches = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(patches, unsigned(intervals) * unsigned(tao.edge_count()));
+    rtcSetGeometryUserData(patches, user);
+    rtcSetGeometryBoundsFunction(patches, patch_bounds, user);
+    rtcSetGeometryIntersectFunction(patches, patch_intersect);
+    rtcSetGeometryOccludedFunction(patches, patch_occluded);
+    rtcCommitGeometry(patches);
+    rtcAttachGeometry(scene, patches);
+    rtcReleaseGeometry(patches);
+    rtcCommitScene(scene);
   }
-  // The swept edges: primitive ID = interval * N_E + edge.
-  RTCGeometry patches = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
-  rtcSetGeometryUserPrimitiveCount(patches,
-                                   unsigned(tao.sample_count() - 1) * unsigned(tao.edge_count()));
-  rtcSetGeometryUserData(patches, const_cast<TimeAggregateObject*>(&tao));
-  rtcSetGeometryBoundsFunction(patches, patch_bounds, const_cast<TimeAggregateObject*>(&tao));
-  rtcSetGeometryIntersectFunction(patches, patch_intersect);
-  rtcSetGeometryOccludedFunction(patches, patch_occluded);
-  rtcCommitGeometry(patches);
-  m.patch_geometry = rtcAttachGeometry(m.scene, patches);
-  rtcReleaseGeometry(patches);
-  rtcCommitScene(m.scene);
   const RTCError error = rtcGetDeviceError(m.device);
   if (error != RTC_ERROR_NONE)
     throw std::runtime_error("Embree failed to build the TAO scene (error " +
@@ -169,7 +199,7 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
 }
 
 TaoIntersector::~TaoIntersector() {
-  if (impl_->scene) rtcReleaseScene(impl_->scene);
+  for (RTCScene scene : impl_->chunks) rtcReleaseScene(scene);
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
@@ -183,7 +213,7 @@ void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, do
                                    int last_interval) const {
   const size_t first = hits.size();
   CollectContext c{{}, &tao_, origin, direction, PatchRay(origin, direction), t_min, t_max,
-                   first_interval, last_interval, &hits};
+                   first_interval, last_interval, 0, &hits};
   rtcInitIntersectContext(&c.context);
   RTCRayHit rayhit;
   rayhit.ray.org_x = float(origin.x), rayhit.ray.org_y = float(origin.y),
@@ -200,7 +230,15 @@ void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, do
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &c.context, &rayhit);
+  // Intervals [first, last] need the triangles of samples first ... last + 1.
+  first_interval = std::max(first_interval, 0);
+  last_interval = std::min(last_interval, tao_.sample_count() - 2);
+  const int first_chunk = first_interval / kChunkSamples;
+  const int last_chunk = first_interval <= last_interval ? (last_interval + 1) / kChunkSamples : -1;
+  for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
+    c.chunk_first_sample = chunk * kChunkSamples;
+    rtcIntersect1(impl_->chunks[size_t(chunk)], &c.context, &rayhit);
+  }
 
   // A primitive referenced from several BVH leaves reports the same hit more than once, with
   // the same distance (the same double computation): adjacent after sorting.

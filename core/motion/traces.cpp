@@ -12,8 +12,22 @@ namespace {
 struct TveEntry {
   uint64_t tve;  // interval * N_F + triangle
   int hit;
-  Vec3 barycentric;  // the hit's weights of the triangle's corners
+  bool operator<(const TveEntry& o) const { return tve != o.tve ? tve < o.tve : hit < o.hit; }
 };
+
+// The weights of triangle f's corners at `hit`, which lies on its boundary: the barycentric
+// (u, v) of a triangle hit, or 1 - s and s on the two corners of a patch hit's edge.
+Vec3 hit_barycentric(const TimeAggregateObject& tao, const TaoHit& hit, int f) {
+  if (!hit.on_patch) return Vec3(1.0 - hit.a - hit.b, hit.a, hit.b);
+  const auto& edge = tao.edges()[size_t(hit.primitive)];
+  const auto& t = tao.triangles()[size_t(f)];
+  Vec3 w(0.0);
+  for (int c = 0; c < 3; ++c) {
+    if (t[c] == edge[0]) w[c] = 1.0 - hit.b;
+    if (t[c] == edge[1]) w[c] = hit.b;
+  }
+  return w;
+}
 
 int find_root(std::vector<int>& parent, int i) {
   while (parent[size_t(i)] != i) {
@@ -32,7 +46,14 @@ void unite(std::vector<int>& parent, int a, int b) {
 std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
                                                const std::vector<TaoHit>& hits) {
   std::vector<TraceSegment> segments;
-  if (hits.empty()) return segments;
+  build_trace_segments(tao, hits, segments);
+  return segments;
+}
+
+void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoHit>& hits,
+                          std::vector<TraceSegment>& segments) {
+  segments.clear();
+  if (hits.empty()) return;
   const uint64_t n_f = uint64_t(tao.triangle_count());
   const int last_interval = tao.sample_count() - 2;
   thread_local std::vector<TveEntry> entries;
@@ -40,33 +61,22 @@ std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
   for (size_t h = 0; h < hits.size(); ++h) {
     const TaoHit& hit = hits[h];
     if (!hit.on_patch) {
-      const Vec3 w(1.0 - hit.a - hit.b, hit.a, hit.b);
       // The triangle at sample i closes TVE i-1 and opens TVE i.
       if (hit.step - 1 >= 0)
-        entries.push_back({uint64_t(hit.step - 1) * n_f + uint64_t(hit.primitive), int(h), w});
+        entries.push_back({uint64_t(hit.step - 1) * n_f + uint64_t(hit.primitive), int(h)});
       if (hit.step <= last_interval)
-        entries.push_back({uint64_t(hit.step) * n_f + uint64_t(hit.primitive), int(h), w});
+        entries.push_back({uint64_t(hit.step) * n_f + uint64_t(hit.primitive), int(h)});
     } else {
-      const auto& edge = tao.edges()[size_t(hit.primitive)];
       const int begin = tao.edge_triangle_start()[size_t(hit.primitive)];
       const int end = tao.edge_triangle_start()[size_t(hit.primitive) + 1];
-      for (int k = begin; k < end; ++k) {
-        const int f = tao.edge_triangles()[size_t(k)];
-        const auto& t = tao.triangles()[size_t(f)];
-        Vec3 w(0.0);
-        for (int c = 0; c < 3; ++c) {
-          if (t[c] == edge[0]) w[c] = 1.0 - hit.b;
-          if (t[c] == edge[1]) w[c] = hit.b;
-        }
-        entries.push_back({uint64_t(hit.step) * n_f + uint64_t(f), int(h), w});
-      }
+      for (int k = begin; k < end; ++k)
+        entries.push_back(
+            {uint64_t(hit.step) * n_f + uint64_t(tao.edge_triangles()[size_t(k)]), int(h)});
     }
   }
   // Hits are sorted by distance, so sorting by (TVE, hit index) keeps each TVE's hits in ray
   // order.
-  std::sort(entries.begin(), entries.end(), [](const TveEntry& a, const TveEntry& b) {
-    return a.tve != b.tve ? a.tve < b.tve : a.hit < b.hit;
-  });
+  std::sort(entries.begin(), entries.end());
 
   thread_local std::vector<int> parent;
   parent.resize(hits.size());
@@ -126,8 +136,8 @@ std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
         const TaoHit& b = swap ? h0 : h1;
         s.time0 = a.time, s.time1 = b.time;
         s.depth0 = a.distance, s.depth1 = b.distance;
-        s.barycentric0 = swap ? e1.barycentric : e0.barycentric;
-        s.barycentric1 = swap ? e0.barycentric : e1.barycentric;
+        s.barycentric0 = hit_barycentric(tao, a, triangle);
+        s.barycentric1 = hit_barycentric(tao, b, triangle);
         s.component = e0.hit;  // replaced by the component number below
         unite(parent, e0.hit, e1.hit);
         segments.push_back(s);
@@ -144,7 +154,6 @@ std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
     if (label[size_t(root)] < 0) label[size_t(root)] = components++;
     s.component = label[size_t(root)];
   }
-  return segments;
 }
 
 TracePoint interpolate(const TraceFragment& f, double time) {
@@ -190,12 +199,10 @@ TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& 
 
 namespace {
 // Time and depth only: what visibility needs.
-TracePoint time_and_depth(const TraceSegment& s, double time) {
+TracePoint time_and_depth(double time, double depth) {
   TracePoint p;
-  const double span = s.time1 - s.time0;
-  const double x = span > 0.0 ? std::clamp((time - s.time0) / span, 0.0, 1.0) : 0.5;
-  p.time = span > 0.0 ? time : s.time0;
-  p.depth = s.depth0 + x * (s.depth1 - s.depth0);
+  p.time = time;
+  p.depth = depth;
   return p;
 }
 }  // namespace
@@ -208,11 +215,9 @@ void evaluate_fragment(const TimeAggregateObject& tao, const TraceSegment& segme
   f.center = interpolate(f, center_time);
 }
 
-void resample_trace_segments(const TimeAggregateObject& tao,
-                             const std::vector<TraceSegment>& segments, const Vec3& origin,
-                             const Vec3& direction, double time_step, int object,
-                             std::vector<TraceFragment>& fragments, double needed_begin,
-                             double needed_end, bool evaluate) {
+void resample_trace_times(const std::vector<TraceSegment>& segments, double time_step, int object,
+                          std::vector<FragmentTimes>& fragments, double needed_begin,
+                          double needed_end) {
   const double first_needed = std::floor(std::max(needed_begin, -1e300) / time_step);
   const double last_needed = std::floor(std::min(needed_end, 1e300) / time_step);
   for (size_t index = 0; index < segments.size(); ++index) {
@@ -220,62 +225,115 @@ void resample_trace_segments(const TimeAggregateObject& tao,
     const double first_cell = std::max(std::floor(s.time0 / time_step), first_needed);
     const double last_cell = std::min(std::floor(s.time1 / time_step), last_needed);
     if (first_cell > last_cell) continue;
-    TraceFragment f;
+    FragmentTimes f;
     f.object = object;
-    f.component = s.component;
-    f.triangle = s.triangle;
     f.segment = int(index);
-    const auto point = [&](double time) {
-      return evaluate ? evaluate_segment(tao, s, time, origin, direction) : time_and_depth(s, time);
-    };
-    if (s.time1 == s.time0) {
-      f.left = f.right = f.center = point(s.time0);
+    const double span = s.time1 - s.time0;
+    if (span == 0.0) {
+      f.time0 = f.time1 = f.center_time = s.time0;
+      f.depth0 = f.depth1 = f.center_depth = s.depth0 + 0.5 * (s.depth1 - s.depth0);
       fragments.push_back(f);
       continue;
     }
+    // The depth at `time` in [time0, time1], linear along the segment.
+    const auto depth_at = [&](double time) {
+      const double x = span > 0.0 ? std::clamp((time - s.time0) / span, 0.0, 1.0) : 0.5;
+      return s.depth0 + x * (s.depth1 - s.depth0);
+    };
     // Cell k covers [k dt, (k+1) dt); each cut is computed once, so neighbours share it.
     double begin = std::max(s.time0, first_cell * time_step);
-    TracePoint left = point(begin);
+    double begin_depth = depth_at(begin);
     for (double cell = first_cell; cell <= last_cell; cell += 1.0) {
       const double end = std::min(s.time1, (cell + 1.0) * time_step);
-      f.left = left;
-      f.right = point(end);
+      const double end_depth = depth_at(end);
       if (end > begin) {
-        f.center = evaluate ? interpolate(f, 0.5 * (begin + end)) : time_and_depth(s, 0.5 * (begin + end));
+        f.time0 = begin, f.depth0 = begin_depth;
+        f.time1 = end, f.depth1 = end_depth;
+        f.center_time = 0.5 * (begin + end);
+        f.center_depth = depth_at(f.center_time);
         fragments.push_back(f);
       }
-      left = f.right;
       begin = end;
+      begin_depth = end_depth;
     }
   }
 }
 
-void mark_visible_fragments(std::vector<TraceFragment>& fragments, double time_step) {
+TraceFragment make_trace_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
+                                  const FragmentTimes& times, const Vec3& origin,
+                                  const Vec3& direction, bool evaluate) {
+  TraceFragment f;
+  f.object = times.object;
+  f.component = segment.component;
+  f.triangle = segment.triangle;
+  f.segment = times.segment;
+  f.visible = times.visible;
+  if (!evaluate) {
+    f.left = time_and_depth(times.time0, times.depth0);
+    f.right = time_and_depth(times.time1, times.depth1);
+    f.center = time_and_depth(times.center_time, times.center_depth);
+    return f;
+  }
+  f.left = evaluate_segment(tao, segment, times.time0, origin, direction);
+  f.right = times.time1 == times.time0 ? f.left
+                                       : evaluate_segment(tao, segment, times.time1, origin, direction);
+  f.center = times.time1 == times.time0 ? f.left : interpolate(f, times.center_time);
+  return f;
+}
+
+void resample_trace_segments(const TimeAggregateObject& tao,
+                             const std::vector<TraceSegment>& segments, const Vec3& origin,
+                             const Vec3& direction, double time_step, int object,
+                             std::vector<TraceFragment>& fragments, double needed_begin,
+                             double needed_end, bool evaluate) {
+  thread_local std::vector<FragmentTimes> times;
+  times.clear();
+  resample_trace_times(segments, time_step, object, times, needed_begin, needed_end);
+  for (const FragmentTimes& t : times)
+    fragments.push_back(
+        make_trace_fragment(tao, segments[size_t(t.segment)], t, origin, direction, evaluate));
+}
+
+void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step) {
   thread_local std::vector<std::pair<double, int>> order;
   order.clear();
   for (size_t i = 0; i < fragments.size(); ++i) {
     fragments[i].visible = true;
-    order.emplace_back(std::floor(fragments[i].center.time / time_step), int(i));
+    order.emplace_back(std::floor(fragments[i].center_time / time_step), int(i));
   }
   std::sort(order.begin(), order.end());
   for (size_t first = 0; first < order.size();) {
     size_t last = first;
     while (last < order.size() && order[last].first == order[first].first) ++last;
     for (size_t a = first; a < last; ++a) {
-      TraceFragment& f = fragments[size_t(order[a].second)];
-      const double t = f.center.time;
+      FragmentTimes& f = fragments[size_t(order[a].second)];
+      const double t = f.center_time;
+      const double nearer = f.center_depth - 1e-9 * std::max(1.0, f.center_depth);
       for (size_t b = first; b < last && f.visible; ++b) {
         if (a == b) continue;
-        const TraceFragment& g = fragments[size_t(order[b].second)];
-        if (t < g.left.time || t > g.right.time) continue;
-        const double span = g.right.time - g.left.time;
-        const double x = span > 0.0 ? (t - g.left.time) / span : 0.5;
-        const double depth = g.left.depth + x * (g.right.depth - g.left.depth);
-        if (depth < f.center.depth - 1e-9 * std::max(1.0, f.center.depth)) f.visible = false;
+        const FragmentTimes& g = fragments[size_t(order[b].second)];
+        if (t < g.time0 || t > g.time1) continue;
+        const double span = g.time1 - g.time0;
+        const double x = span > 0.0 ? (t - g.time0) / span : 0.5;
+        const double depth = g.depth0 + x * (g.depth1 - g.depth0);
+        if (depth < nearer) f.visible = false;
       }
     }
     first = last;
   }
+}
+
+void mark_visible_fragments(std::vector<TraceFragment>& fragments, double time_step) {
+  thread_local std::vector<FragmentTimes> times;
+  times.clear();
+  for (const TraceFragment& f : fragments) {
+    FragmentTimes t;
+    t.time0 = f.left.time, t.time1 = f.right.time, t.center_time = f.center.time;
+    t.depth0 = f.left.depth, t.depth1 = f.right.depth, t.center_depth = f.center.depth;
+    times.push_back(t);
+  }
+  mark_visible_times(times, time_step);
+  for (size_t i = 0; i < fragments.size(); ++i) fragments[i].visible = times[i].visible;
 }
 
 }  // namespace impasto

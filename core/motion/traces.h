@@ -33,6 +33,10 @@ struct TraceSegment {
 // are numbered from 0. `hits` are those of one ray, sorted by distance (intersect_all).
 std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
                                                const std::vector<TaoHit>& hits);
+// The same, written to `segments` (cleared first), so that a caller tracing many rays reuses
+// its storage.
+void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoHit>& hits,
+                          std::vector<TraceSegment>& segments);
 
 // Surface properties at one point of a trace.
 struct TracePoint {
@@ -69,6 +73,33 @@ struct FragmentSpan {
   FragmentSpan(const std::vector<TraceFragment>& all)  // NOLINT: implicit on purpose
       : first(all.data()), last(all.data() + all.size()) {}
 };
+
+// The times and depths of a trace fragment, without surface properties: what resampling and
+// visibility need (a TraceFragment holds them in left, right and center).
+struct FragmentTimes {
+  double time0 = 0.0, time1 = 0.0, center_time = 0.0;    // left, right, center times
+  double depth0 = 0.0, depth1 = 0.0, center_depth = 0.0;  // and depths there
+  int object = 0;
+  int segment = 0;  // index of its segment in the list given to resample_trace_times
+  bool visible = true;
+};
+
+// §5.3.4 on times only: what resample_trace_segments computes, as FragmentTimes appended to
+// `fragments` (same parameters, same fragments in the same order).
+void resample_trace_times(const std::vector<TraceSegment>& segments, double time_step, int object,
+                          std::vector<FragmentTimes>& fragments,
+                          double needed_begin = -std::numeric_limits<double>::infinity(),
+                          double needed_end = std::numeric_limits<double>::infinity());
+
+// Sets `visible` as mark_visible_fragments does.
+void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step);
+
+// The full fragment of `times` (whose segment is `segment`): the end points' surface
+// properties from evaluate_segment, the center interpolated, as resample_trace_segments with
+// evaluate = true gives it. With evaluate = false only times and depths are set.
+TraceFragment make_trace_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
+                                  const FragmentTimes& times, const Vec3& origin,
+                                  const Vec3& direction, bool evaluate = true);
 
 // Linear interpolation of a fragment's end points at `time` (clamped to the fragment); the
 // normal is renormalised. The thesis's INTERPOLATE.
