@@ -172,8 +172,8 @@ void bind_motion(py::module_& m) {
            }),
            py::arg("trace_time_step") = 0.0, py::arg("rays_per_pixel") = 1,
            py::arg("tile_size") = 32, py::arg("background") = std::array<float, 4>{0, 0, 0, 0},
-           "trace_time_step: dt of 5.3.4 (0 = smallest sample spacing); rays_per_pixel: 1, 4, "
-           "9, ... stratified sub-pixel rays.");
+           "trace_time_step: dt of 5.3.4 (0 = smallest mean sample spacing of the TAOs); "
+           "rays_per_pixel: 1, 4, 9, ... stratified sub-pixel rays.");
 
   py::class_<MotionRenderer>(m, "MotionRenderer", "One frame of stylized motion, in tiles.")
       .def(py::init([](const Camera& camera, std::vector<MotionObject> objects,

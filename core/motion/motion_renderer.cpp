@@ -53,17 +53,21 @@ MotionRenderer::MotionRenderer(const Camera& camera, std::vector<MotionObject> o
     throw std::invalid_argument("rays per pixel must be a positive square (1, 4, 9, ...)");
   if (!(settings.trace_time_step >= 0.0) || !std::isfinite(settings.trace_time_step))
     throw std::invalid_argument("trace time step must be a finite non-negative number");
-  double smallest_spacing = std::numeric_limits<double>::infinity();
+  // The default step: the smallest mean sample spacing of the TAOs. Not the smallest spacing
+  // of any two samples: adaptive sampling (Eq. 5.1) packs samples tightly around a kink, and
+  // the fragment count grows as 1 / dt.
+  double smallest_mean_spacing = std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < objects_.size(); ++k) {
     if (!objects_[k].tao)
       throw std::invalid_argument("motion object " + std::to_string(k) + " has no TAO");
     for (const MotionEffect& e : objects_[k].effects) validate_motion_effect(e, *objects_[k].tao);
-    const auto& t = objects_[k].tao->times();
-    for (size_t i = 0; i + 1 < t.size(); ++i) smallest_spacing = std::min(smallest_spacing, t[i + 1] - t[i]);
+    const TimeAggregateObject& tao = *objects_[k].tao;
+    smallest_mean_spacing = std::min(smallest_mean_spacing, (tao.time_end() - tao.time_begin()) /
+                                                                double(tao.sample_count() - 1));
   }
   time_step_ = settings.trace_time_step > 0.0 ? settings.trace_time_step
-               : std::isfinite(smallest_spacing) ? smallest_spacing
-                                                 : 1.0;
+               : std::isfinite(smallest_mean_spacing) ? smallest_mean_spacing
+                                                      : 1.0;
   needed_begin_ = std::numeric_limits<double>::infinity();
   needed_end_ = -needed_begin_;
   for (const MotionObject& o : objects_)

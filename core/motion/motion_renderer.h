@@ -28,8 +28,9 @@ struct MotionObject {
 };
 
 struct MotionRenderSettings {
-  // Scene-wide trace resampling step dt (§5.3.4), time units; 0 = the smallest sample
-  // spacing of all TAOs.
+  // Scene-wide trace resampling step dt (§5.3.4), time units; 0 = the smallest mean sample
+  // spacing (time range / (N_t - 1)) of all TAOs, so that samples packed around an adaptive
+  // kink do not shrink it.
   double trace_time_step = 0.0;
   int rays_per_pixel = 1;  // a square (1, 4, 9, ...): stratified sub-pixel rays, box filter
   int tile_size = 32;      // pixels

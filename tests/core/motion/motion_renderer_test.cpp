@@ -308,6 +308,88 @@ TEST(MotionRenderer, TimeShiftMovesFastPartsBackInTime) {
   EXPECT_GT(covered, 20);
 }
 
+TEST(MotionRenderer, DefaultTraceStepIsTheMeanSampleSpacingNotAKinksSpacing) {
+  // Adaptive sampling packs samples around a kink: here two samples 1e-9 apart at t = 0.5. The
+  // smallest spacing as step would cut the 0.25 the square covers a pixel into 2.5e8
+  // fragments; the mean spacing (range / (N_t - 1)) of the sparser TAO keeps a handful.
+  const Camera camera = test::camera_at({0, 0, 5}, 48, 36);
+  MotionObject kinked, sparse;
+  kinked.tao = test::sample_motion(unit_square(), {0.0, 0.25, 0.5, 0.5 + 1e-9, 0.75, 1.0}, slide);
+  sparse.tao = test::sample_motion(unit_square(), {0.0, 0.5, 1.0}, [](const Vec3& p, double t) {
+    return slide(p, t) + Vec3(0, 0, -1);
+  });
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.0;
+  blur.time_end = 1.0;
+  blur.weights = {1.0, 1.0};
+  kinked.effects = {blur};
+  kinked.shader.ambient = Vec3(1.0);
+  MotionRenderer renderer(camera, {kinked, sparse}, {});
+  EXPECT_DOUBLE_EQ(renderer.trace_time_step(), 0.2);  // 1 / 5 for the kinked TAO, 1 / 2 for the other
+  renderer.prepare();
+  const Vec2 pixel(24.5, 18.5);
+  const Vec3 q = camera.unproject(pixel, 5.0);
+  const auto [t0, t1] = covered_times(q);
+  ASSERT_GT(t1 - t0, 0.1);
+  const std::vector<TraceFragment> fragments = renderer.trace_fragments(pixel);
+  EXPECT_LT(fragments.size(), 40u);
+  // The blur's coverage does not depend on the step: still the fraction of time covered.
+  ASSERT_TRUE(renderer.render());
+  EXPECT_NEAR(renderer.combined().at(24, 18).a, t1 - t0, 1e-6);
+}
+
+TEST(MotionRenderer, SkippingPixelsAndFragmentsNoEffectReadsChangesNoPixel) {
+  // The renderer runs speed lines only near the screen paths of their seeds' triangles, and
+  // evaluates only fragments some effect reads. Running every effect on every traced fragment
+  // (trace_fragments keeps them all) must give the same frame, bit for bit.
+  const Camera camera = test::camera_at({0, 0, 6}, 80, 60);
+  const test::MeshData ball = test::uv_sphere(8, 12, 0.8);
+  MotionObject object;
+  object.tao = test::sample_motion(ball, uniform_sample_times(0.0, 1.0, 41), [](const Vec3& p, double t) {
+    return test::rotate_y(test::rotate_z(p, 2.0 * t), 3.0 * t) + Vec3(-1.6 + 3.2 * t, 0.3 * t, 0.0);
+  });
+  object.shader = lit_shader();
+  MotionEffect lines;
+  lines.kind = MotionEffectKind::SpeedLines;
+  lines.time = 0.8;
+  lines.time_end = 0.8;
+  lines.seed_vertices = {3, 17, 40, 61};
+  lines.line_width = 0.06;
+  lines.line_length = 0.6;
+  MotionEffect instant;
+  instant.time = 0.8;
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.5;
+  blur.time_end = 0.7;
+  blur.weights = {0.5, 1.0, 2.0};
+  blur.opacity = 0.5f;
+  object.effects = {instant, lines, blur};
+  MotionRenderer renderer(camera, {object}, {});
+  ASSERT_TRUE(renderer.render());
+  int speed_line_pixels = 0, covered = 0;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec2 pixel(x + 0.5, y + 0.5);
+      const std::vector<TraceFragment> fragments = renderer.trace_fragments(pixel);
+      const Vec3 direction = camera.unproject(pixel, 1.0) - camera.unproject(pixel, 0.0);
+      std::vector<CoverageFragment> all;
+      for (const MotionEffect& e : object.effects) {
+        const size_t before = all.size();
+        run_motion_effect(e, *object.tao, object.shader, fragments, direction, all);
+        if (e.kind == MotionEffectKind::SpeedLines) speed_line_pixels += all.size() > before;
+      }
+      const CoveragePixel expected = composite_coverage(all, 1e10);
+      const Vec4f got = renderer.combined().at(x, y);
+      EXPECT_EQ(got, expected.rgba) << x << ", " << y;
+      EXPECT_EQ(renderer.depth().at(x, y), float(expected.depth)) << x << ", " << y;
+      covered += expected.rgba.a > 0.0f;
+    }
+  EXPECT_GT(speed_line_pixels, 20);
+  EXPECT_GT(covered, 300);
+}
+
 TEST(CoverageComposite, AddsCoverageFrontToBackClampedAtOne) {
   std::vector<CoverageFragment> f = {{Vec3f(0, 0, 1), 0.5f, 3.0},
                                      {Vec3f(1, 0, 0), 0.4f, 1.0},
