@@ -302,16 +302,27 @@ void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step)
     order.emplace_back(std::floor(fragments[i].center_time / time_step), int(i));
   }
   std::sort(order.begin(), order.end());
+  // Within a cell, candidates for occluding a fragment in order of their nearest depth: the
+  // search stops at the first that lies entirely behind it (up to rounding of the
+  // interpolated depth, far below the 1e-9 tolerance).
+  thread_local std::vector<std::pair<double, int>> nearest_first;
   for (size_t first = 0; first < order.size();) {
     size_t last = first;
     while (last < order.size() && order[last].first == order[first].first) ++last;
+    nearest_first.clear();
+    for (size_t b = first; b < last; ++b) {
+      const FragmentTimes& g = fragments[size_t(order[b].second)];
+      nearest_first.emplace_back(std::min(g.depth0, g.depth1), order[b].second);
+    }
+    std::sort(nearest_first.begin(), nearest_first.end());
     for (size_t a = first; a < last; ++a) {
       FragmentTimes& f = fragments[size_t(order[a].second)];
       const double t = f.center_time;
       const double nearer = f.center_depth - 1e-9 * std::max(1.0, f.center_depth);
-      for (size_t b = first; b < last && f.visible; ++b) {
-        if (a == b) continue;
-        const FragmentTimes& g = fragments[size_t(order[b].second)];
+      for (const auto& [nearest, index] : nearest_first) {
+        if (nearest - 1e-12 * std::max(1.0, std::abs(nearest)) >= nearer || !f.visible) break;
+        if (index == order[a].second) continue;
+        const FragmentTimes& g = fragments[size_t(index)];
         if (t < g.time0 || t > g.time1) continue;
         const double span = g.time1 - g.time0;
         const double x = span > 0.0 ? (t - g.time0) / span : 0.5;
