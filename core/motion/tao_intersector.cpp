@@ -117,8 +117,11 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const CollectContext*>(args->context);
   const TimeAggregateObject& tao = *c->tao;
   const int edges = tao.edge_count();
-  const int local_interval = int(args->primID) / edges, edge = int(args->primID) - local_interval * edges;
-  const int interval = static_cast<const PatchChunk*>(args->geometryUserPtr)->first_interval + local_interval;
+  // Primitive ID = (interval - the chunk's first interval) * N_E + edge.
+  const int local_interval = int(args->primID) / edges;
+  const int edge = int(args->primID) - local_interval * edges;
+  const int interval =
+      static_cast<const PatchChunk*>(args->geometryUserPtr)->first_interval + local_interval;
   if (interval < c->first_interval || interval > c->last_interval) return;
   PatchHit found[2];
   const int n = intersect_bilinear_patch(edge_patch(tao, interval, edge), c->patch_ray,
