@@ -113,11 +113,21 @@ std::vector<uint8_t> speed_line_triangles(const TimeAggregateObject& tao, const 
 }
 
 // The pixels of `window` (row-major bytes, 1 = may emit) where speed lines `e` of `tao` can emit
-// a fragment: one lies on a triangle of `near_seed` (speed_line_triangles) during an interval
-// that reaches the effect's times; while the TAO sweeps that triangle linearly over the interval
-// it stays in the convex hull of the triangle's six vertex positions, whose projection lies in
-// the screen box of their projected pixels. The boxes, one pixel wider for the sub-pixel rays,
-// are filled; a vertex behind a perspective camera fills the whole window.
+// a fragment. One lies on a triangle of `near_seed` (speed_line_triangles) during an interval i
+// that reaches the effect's times, and the pixel's ray passes through a point E of the trace
+// segment between its entry and exit points, whose reference point q lies within the line
+// width w of the seed. Two bounds hold for E, and the screen boxes of both are intersected:
+// - while the TAO sweeps the triangle linearly over the interval it stays in the convex hull
+//   of the triangle's six vertex positions;
+// - with X(q, t) the affine map from the reference triangle's plane to the triangle at time t
+//   and s' the seed projected onto that plane, E lies within w |J| + spread of the segment
+//   X(s', t_i) -> X(s', t_{i+1}): |J| >= the norm of X's linear part at either sample (taken as
+//   its Frobenius norm), and spread / 4 >= the gap between the linear trace and the surface,
+//   x (1 - x) (tau_1 - tau_0) (sum of the barycentric changes times the vertex displacements),
+//   for spread = the largest difference of two corners' displacements over the interval.
+// Screen boxes are those of projected points (the six vertices; the corners of the cubes
+// around the segment's ends), one pixel wider for the sub-pixel rays; a point behind a
+// perspective camera fills the whole window.
 std::vector<uint8_t> speed_line_mask(const Camera& camera, const PixelRect& window,
                                      const TimeAggregateObject& tao, const MotionEffect& e,
                                      const std::vector<uint8_t>& near_seed) {
@@ -129,30 +139,89 @@ std::vector<uint8_t> speed_line_mask(const Camera& camera, const PixelRect& wind
   if (first_covered > last_covered) return mask;
   const int first = std::max(0, first_covered - 1);
   const int last = std::min(tao.sample_count() - 2, last_covered + 1);
+  const double inf = std::numeric_limits<double>::infinity();
+  bool behind = false;
+  const auto include = [&](const Vec3& world, Vec2& lo, Vec2& hi) {
+    const ScreenPoint p = camera.project(world);
+    if ((camera.perspective() && !(p.depth > 0.0)) || !std::isfinite(p.pixel.x) ||
+        !std::isfinite(p.pixel.y))
+      behind = true;
+    lo = glm::min(lo, p.pixel);
+    hi = glm::max(hi, p.pixel);
+  };
   const auto& triangles = tao.triangles();
   for (size_t f = 0; f < triangles.size(); ++f) {
     if (!near_seed[f]) continue;
     const auto& t = triangles[f];
+    const Vec3 q0 = tao.reference_position(t[0]);
+    const Vec3 e1 = tao.reference_position(t[1]) - q0, e2 = tao.reference_position(t[2]) - q0;
+    const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
+    const double det = g11 * g22 - g12 * g12;
+    const bool flat = !(det > 1e-12 * g11 * g22);  // degenerate reference triangle
+    // The seeds near this triangle (within its box padded by the width, as in
+    // speed_line_triangles), as affine coordinates (a, b) of their projections s'.
+    const Vec3 box_lo = glm::min(glm::min(q0, q0 + e1), q0 + e2) - Vec3(e.line_width);
+    const Vec3 box_hi = glm::max(glm::max(q0, q0 + e1), q0 + e2) + Vec3(e.line_width);
+    std::vector<Vec2> seeds;
+    for (int v : e.seed_vertices) {
+      const Vec3& seed = tao.reference_position(v);
+      if (glm::any(glm::lessThan(seed, box_lo)) || glm::any(glm::greaterThan(seed, box_hi))) continue;
+      const Vec3 d = seed - q0;
+      const double r1 = glm::dot(d, e1), r2 = glm::dot(d, e2);
+      seeds.push_back({(g22 * r1 - g12 * r2) / det, (g11 * r2 - g12 * r1) / det});
+    }
     for (int i = first; i <= last; ++i) {
-      Vec2 box_lo(std::numeric_limits<double>::infinity()), box_hi(-box_lo);
+      Vec2 hull_lo(inf), hull_hi(-inf);
       for (int sample = i; sample <= i + 1; ++sample)
-        for (int c = 0; c < 3; ++c) {
-          const ScreenPoint p = camera.project(tao.position(sample, t[size_t(c)]));
-          if ((camera.perspective() && !(p.depth > 0.0)) || !std::isfinite(p.pixel.x) ||
-              !std::isfinite(p.pixel.y)) {
-            std::fill(mask.begin(), mask.end(), uint8_t(1));
-            return mask;
-          }
-          box_lo = glm::min(box_lo, p.pixel);
-          box_hi = glm::max(box_hi, p.pixel);
+        for (int c = 0; c < 3; ++c) include(tao.position(sample, t[size_t(c)]), hull_lo, hull_hi);
+      const auto fill = [&](Vec2 lo, Vec2 hi) {
+        const int x0 = std::max(window.x0, int(std::floor(lo.x)) - 1);
+        const int x1 = std::min(window.x1() - 1, int(std::floor(hi.x)) + 1);
+        const int y0 = std::max(window.y0, int(std::floor(lo.y)) - 1);
+        const int y1 = std::min(window.y1() - 1, int(std::floor(hi.y)) + 1);
+        for (int y = y0; y <= y1; ++y)
+          for (int x = x0; x <= x1; ++x)
+            mask[size_t(y - window.y0) * size_t(window.width) + size_t(x - window.x0)] = 1;
+      };
+      if (flat) {
+        if (behind) break;
+        fill(hull_lo, hull_hi);
+        continue;
+      }
+      // |J|_F^2 = trace((E^T E) (G^T G)^-1) at both samples; the displacement spread.
+      double norm2 = 0.0, spread = 0.0;
+      Vec3 p0[2], w1[2], w2[2];
+      for (int k = 0; k < 2; ++k) {
+        p0[k] = tao.position(i + k, t[0]);
+        w1[k] = tao.position(i + k, t[1]) - p0[k];
+        w2[k] = tao.position(i + k, t[2]) - p0[k];
+        norm2 = std::max(norm2, (glm::dot(w1[k], w1[k]) * g22 - 2.0 * glm::dot(w1[k], w2[k]) * g12 +
+                                 glm::dot(w2[k], w2[k]) * g11) / det);
+      }
+      for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b) {
+          const Vec3 da = tao.position(i + 1, t[size_t(a)]) - tao.position(i, t[size_t(a)]);
+          const Vec3 db = tao.position(i + 1, t[size_t(b)]) - tao.position(i, t[size_t(b)]);
+          spread = std::max(spread, glm::length(da - db));
         }
-      const int x0 = std::max(window.x0, int(std::floor(box_lo.x)) - 1);
-      const int x1 = std::min(window.x1() - 1, int(std::floor(box_hi.x)) + 1);
-      const int y0 = std::max(window.y0, int(std::floor(box_lo.y)) - 1);
-      const int y1 = std::min(window.y1() - 1, int(std::floor(box_hi.y)) + 1);
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x)
-          mask[size_t(y - window.y0) * size_t(window.width) + size_t(x - window.x0)] = 1;
+      // Rounding of these bounds: a relative margin, far above double precision.
+      const double radius = (e.line_width * std::sqrt(norm2) + 0.25 * spread) * (1.0 + 1e-6) + 1e-9;
+      for (const Vec2& ab : seeds) {
+        Vec2 lo(inf), hi(-inf);
+        for (int k = 0; k < 2; ++k) {
+          const Vec3 center = p0[k] + ab.x * w1[k] + ab.y * w2[k];
+          for (int corner = 0; corner < 8; ++corner)
+            include(center + radius * Vec3(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1),
+                    lo, hi);
+        }
+        if (behind) break;
+        fill(glm::max(lo, hull_lo), glm::min(hi, hull_hi));
+      }
+      if (behind) break;
+    }
+    if (behind) {
+      std::fill(mask.begin(), mask.end(), uint8_t(1));
+      return mask;
     }
   }
   return mask;
