@@ -12,6 +12,7 @@
 #include "motion/tao_intersector.h"
 #include "motion/time_aggregate_object.h"
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -27,8 +28,9 @@ struct MotionObject {
 };
 
 struct MotionRenderSettings {
-  // Scene-wide trace resampling step dt (§5.3.4), time units; 0 = the smallest sample
-  // spacing of all TAOs.
+  // Scene-wide trace resampling step dt (§5.3.4), time units; 0 = the smallest mean sample
+  // spacing (time range / (N_t - 1)) of all TAOs, so that samples packed around an adaptive
+  // kink do not shrink it.
   double trace_time_step = 0.0;
   int rays_per_pixel = 1;  // a square (1, 4, 9, ...): stratified sub-pixel rays, box filter
   int tile_size = 32;      // pixels
@@ -91,6 +93,14 @@ class MotionRenderer {
   std::vector<bool> include_occluded_;
   int rays_per_side_ = 1;
   std::vector<std::unique_ptr<TaoIntersector>> intersectors_;
+  // Per effect of every object in order (built by prepare()): window-sized bytes, 1 where the
+  // effect can emit (speed lines: near the screen paths of the triangles around its seeds), or
+  // empty for an effect that may emit anywhere. Other pixels skip the effect and the times only
+  // it reads.
+  std::vector<std::vector<uint8_t>> effect_masks_;
+  // Per effect likewise: one byte per triangle of its object, 1 where it can emit (speed lines:
+  // triangles near a seed), or empty for all triangles.
+  std::vector<std::vector<uint8_t>> effect_triangles_;
   ImageRGBA color_;
   ImageFloat depth_;
 };

@@ -184,7 +184,7 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
         motion = impasto.MotionRenderer(
             camera, [m.core_object for m in motion_objects],
             impasto.MotionRenderSettings(
-                trace_time_step=motion_export.trace_time_step(motion_settings, motion_objects),
+                trace_time_step=motion_settings.trace_time_step,
                 rays_per_pixel=rays_per_pixel),
             window=window)
         strokes, deep_samples, write_deep = None, False, False

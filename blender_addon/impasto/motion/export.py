@@ -359,17 +359,6 @@ def core_effects(obj, frame):
     return built_in, python
 
 
-def trace_time_step(settings, exported):
-    """The scene-wide trace time step dt (§5.3.4) in frames: the setting, or (0) the smallest
-    mean sample spacing of the objects' TAOs. The core's own default, the smallest spacing of
-    any two samples, can be tiny where adaptive sampling refines a kink (linear keys), and the
-    fragment count grows as 1 / dt."""
-    if settings.trace_time_step > 0.0 or not exported:
-        return settings.trace_time_step
-    return min((tao.times[-1] - tao.times[0]) / (tao.sample_count - 1)
-               for tao in (m.tao for m in exported))
-
-
 class ExportedMotionObject:
     def __init__(self, name, tao, core_object, python_effects, shading):
         self.name = name

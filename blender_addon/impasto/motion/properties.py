@@ -138,5 +138,5 @@ class IMPASTO_PG_motion_render(bpy.types.PropertyGroup):
                     "anti-aliasing)")
     trace_time_step: bpy.props.FloatProperty(
         name="Trace Time Step", default=0.0, min=0.0, soft_max=5.0, precision=3,
-        description="Frames between two trace fragments (§5.3.4); 0: the smallest spacing of "
-                    "the objects' samples")
+        description="Frames between two trace fragments (§5.3.4); 0: the smallest mean "
+                    "sample spacing of the objects")
