@@ -10,7 +10,8 @@
 // (Table 2.1: 118M fragments, 5002 per pixel; 162 s on one core, 9.8 s on a GTX 480) renders
 // one mixed-order frame under the default fragment memory budget: bee_frame_s and the
 // frame's peak resident memory, bee_peak_rss_mib. Prints "name: value" lines; timings are
-// medians of several runs (the Bee frame: one), all on TBB's threads.
+// medians of several runs (the Bee frame: one), all on TBB's threads. With the argument
+// `portrait` only the Portrait-scale figures are measured (quicker, for comparing builds).
 #include "composite/a_buffer.h"
 #include "composite/mixed_order.h"
 #include "render/frame_renderer.h"
@@ -134,13 +135,14 @@ void bee_scale_frame(const std::vector<Brush>& brushes, const SplatShading& shad
 }
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const bool portrait_only = argc > 1 && std::string(argv[1]) == "portrait";
   const bench::SyntheticPainting painting = bench::make_portrait_scale_painting();
   const std::vector<Brush> brushes{Brush::soft_round()};
   SplatShading shading;
   shading.brushes = &brushes;
   // First, while the process is small: the Bee frame's peak memory is its own.
-  bee_scale_frame(brushes, shading);
+  if (!portrait_only) bee_scale_frame(brushes, shading);
 
   const SplatList splats = stamp_strokes(painting.strokes, painting.camera, StampingSettings{}).splats;
   const std::vector<uint32_t> paint_order = splats_in_paint_order(splats);
