@@ -69,9 +69,16 @@ class MixedOrderSolver {
     return {a.red_green + w * b.red_green, a.blue_alpha + w * b.blue_alpha};
   }
   using TreeNode = MixedOrderWorkspace::TreeNode;
+  typedef int32_t Lanes __attribute__((vector_size(16)));
+  using Breakpoint = MixedOrderWorkspace::Breakpoint;
   static constexpr TreeNode kEmptyLeaf{0.0f, 0.0f, 0.0f, 0.0f};  // no fragment
   // top ⊕ bottom = top + (1 - α_top) bottom (§2.2.1, premultiplied), all four lanes at once.
-  static TreeNode over(TreeNode top, TreeNode bottom) { return top + (1.0f - top[3]) * bottom; }
+  // As top + bottom - α_top bottom: the latency from top is a broadcast, a product and a
+  // difference (the sum runs beside them), which matters on the tree's path to the root.
+  static TreeNode over(TreeNode top, TreeNode bottom) {
+    const TreeNode alpha_top = __builtin_shuffle(top, Lanes{3, 3, 3, 3});
+    return (top + bottom) - alpha_top * bottom;
+  }
   static TreeNode tree_leaf(const MixedOrderFragment& f) {
     return TreeNode{f.color.x, f.color.y, f.color.z, f.alpha};
   }
@@ -170,14 +177,25 @@ class MixedOrderSolver {
 
   // Leaf `rank` of the paint tree set to `value`, and the path to the root recomputed: every
   // node holds the composite of its children in reverse order, the right child (later
-  // strokes) on top. Both children are read back from memory: choosing the sibling by the
-  // parity of the node on the path would mispredict half the time, and costs more.
-  void set_leaf(size_t rank, TreeNode value) {
+  // strokes) on top. The new value climbs in a register and is stored on the way; only the
+  // siblings are loaded (their addresses depend on the rank alone, so the loads issue ahead
+  // of the chain), and the parity of the node picks top and bottom by masks, not branches.
+  // Returns the new root, S.
+  TreeNode set_leaf(size_t rank, TreeNode value) {
+    typedef int32_t Mask __attribute__((vector_size(16)));
     TreeNode* tree = ws_.tree.data();
     size_t node = leaf_count_ + rank;
     tree[node] = value;
-    for (node >>= 1; node != 0; node >>= 1)
-      tree[node] = over(tree[2 * node + 1], tree[2 * node]);
+    for (; node > 1; node >>= 1) {
+      const TreeNode sibling = tree[node ^ 1];
+      const Mask is_right = Mask{} - Mask{1, 1, 1, 1} * int32_t(node & 1);  // all ones: on top
+      const Mask mine = Mask(value), theirs = Mask(sibling);
+      const TreeNode top = TreeNode((mine & is_right) | (theirs & ~is_right));
+      const TreeNode bottom = TreeNode((theirs & is_right) | (mine & ~is_right));
+      value = over(top, bottom);
+      tree[node >> 1] = value;
+    }
+    return value;
   }
 
   // γd(z_i) (c'_i, α'_i) of §2.2.5 for every kept fragment (the factor cancels in c'_i / α'_i).
@@ -217,37 +235,70 @@ class MixedOrderSolver {
     constexpr double kBeyond = std::numeric_limits<double>::infinity();
     // A sentinel after the last fragment, whose events never come.
     events[n] = {kBeyond, kBeyond, kBeyond, kBeyond};
-    size_t entered = 0, exited = 0, opened = 0, closed = 0;
-    Rgba s = kNoFragment;         // S on the current sub-interval
+    // The leaves in depth order, so that an entering fragment's value is one load away.
+    auto& leaves = ws_.leaves;
+    if (PaintOrderTree) {
+      leaves.resize(n);
+      for (size_t p = 0; p < n; ++p) leaves[p] = tree_leaf(at_depth(p));
+    }
+    // First sweep: the 2n events where S changes, fragments entering (z_i - d/2) and leaving
+    // (z_i + d/2) the S window, two sorted sequences merged without branches (the next event
+    // is the smaller head, an enter on a tie: a fragment enters before it leaves). At event
+    // k, breakpoint k gets its position, the integral of S from the first event up to it,
+    // and S on the piece that follows. Every fragment that enters leaves again, which
+    // leaves the whole tree empty for the next pixel.
+    auto& breaks = ws_.breakpoints;
+    // Breakpoint 0 holds S = 0 before the first event, from the first box opening (with a
+    // growing window a box may open before its fragment enters, ahead of every event).
+    breaks.resize(2 * n + 2);
+    breaks[0] = {std::min(events[0].enter, events[0].open), kNoFragment, kNoFragment};
+    size_t entered = 0, exited = 0;
+    Rgba s = kNoFragment;         // S on the current piece
     Rgba integral = kNoFragment;  // ∫ S from the first event to `position`
     double position = events[0].enter;
-    while (closed < n) {
-      // The next event; since γ <= 1 each fragment's events come in the order enter, open,
-      // close, exit, and every sequence is in depth order.
-      const double next = std::min(std::min(events[entered].enter, events[opened].open),
-                                   std::min(events[closed].close, events[exited].exit));
+    for (size_t k = 0; k < 2 * n; ++k) {
+      const double enter = events[entered].enter, exit = events[exited].exit;
+      const bool enters = enter <= exit;
+      const double next = enters ? enter : exit;
+      const size_t p = enters ? entered : exited;
+      entered += enters;
+      exited += !enters;
       integral = add_scaled(integral, next - position, s);
       position = next;
-      for (; events[entered].enter <= position; ++entered) {
-        if (PaintOrderTree)
-          set_leaf(ws_.rank[entered], tree_leaf(at_depth(entered)));
-        else
-          s = add(s, fragment_rgba[entered]);
+      if (PaintOrderTree) {
+        typedef int32_t Mask __attribute__((vector_size(16)));
+        const Mask keep = Mask{} - Mask{1, 1, 1, 1} * int32_t(enters);
+        s = to_rgba(set_leaf(ws_.rank[p], TreeNode(Mask(leaves[p]) & keep)));
+      } else {
+        const double sign = enters ? 1.0 : -1.0;
+        s = add_scaled(s, sign, fragment_rgba[p]);
       }
-      for (; events[exited].exit <= position; ++exited) {
-        if (PaintOrderTree)
-          set_leaf(ws_.rank[exited], kEmptyLeaf);
-        else
-          s = subtract(s, fragment_rgba[exited]);
-      }
-      for (; events[opened].open <= position; ++opened) box_integrals[opened] = integral;
-      for (; events[closed].close <= position; ++closed)
-        box_integrals[closed] = subtract(integral, box_integrals[closed]);
-      if (PaintOrderTree) s = to_rgba(ws_.tree[1]);
+      breaks[k + 1] = {position, integral, s};
     }
-    // The fragments still in the S window leave it, emptying the tree.
-    if (PaintOrderTree)
-      for (; exited < entered; ++exited) set_leaf(ws_.rank[exited], kEmptyLeaf);
+    breaks[2 * n + 1] = {kBeyond, integral, kNoFragment};
+    // Second sweep: ∫ S up to where each box filter opens and closes (two more sorted
+    // sequences), from the breakpoint at or before it: I(z) = I_k + (z - z_k) S_k; none opens
+    // before breakpoint 0. A branch-free merge again: each step either moves to the next breakpoint
+    // or evaluates the integral for the next box end (stored every step, kept by the last).
+    const auto integral_at = [&](size_t k, double z) {
+      const Breakpoint& b = breaks[k];
+      return add_scaled(b.integral, z - b.position, b.s);
+    };
+    const auto integrals_at = [&](double MixedOrderWorkspace::Events::*end, Rgba* out) {
+      size_t k = 0;
+      for (size_t p = 0; p < n;) {
+        const double z = events[p].*end;
+        const bool advance = breaks[k + 1].position <= z;
+        out[p] = integral_at(k, z);
+        k += advance;
+        p += !advance;
+      }
+    };
+    auto& close_integrals = ws_.close_integrals;
+    close_integrals.resize(n);
+    integrals_at(&MixedOrderWorkspace::Events::open, box_integrals.data());
+    integrals_at(&MixedOrderWorkspace::Events::close, close_integrals.data());
+    for (size_t p = 0; p < n; ++p) box_integrals[p] = subtract(close_integrals[p], box_integrals[p]);
   }
 
   // C = (c''_1, α_1) ⊕ ... ⊕ (c''_n, α_n) in depth order, c''_i = c'_i α_i / α'_i, over the

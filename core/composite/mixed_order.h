@@ -105,6 +105,15 @@ class MixedOrderWorkspace {
   typedef float TreeNode __attribute__((vector_size(16)));
   FrameVector<TreeNode> tree;             // binary tree over ranks, root at 1
   FrameVector<Rgba> box_integrals;        // per depth-order position: γd(z_i) (c'_i, α'_i)
+  FrameVector<TreeNode> leaves;           // per depth-order position: (c_i, α_i) as a leaf
+  // Where S changes: the event's depth, ∫ S from the first event to it, and S after it.
+  struct Breakpoint {
+    double position;
+    Rgba integral;
+    Rgba s;
+  };
+  FrameVector<Breakpoint> breakpoints;
+  FrameVector<Rgba> close_integrals;      // per depth-order position: ∫ S to its box's close
 };
 
 // C(f_1, ..., f_n) of §2.2.5 for `count` fragments of one pixel, in any order: the paint order
