@@ -31,6 +31,40 @@ uint32_t sortable_bits(float value) {
   std::memcpy(&bits, &value, sizeof bits);
   return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
 }
+// Sorts keys (high half: the order, low half: an index already increasing) in increasing
+// order. Short lists by std::sort; long ones by a stable least-significant-digit radix sort
+// of the high 32 bits in 8-bit digits, which skips the digits every key shares (the leading
+// bits of depths in a narrow range) and needs no unpredictable comparisons.
+void sort_keys_by_high_half(FrameVector<uint64_t>& keys, FrameVector<uint64_t>& scratch) {
+  constexpr size_t kRadixFrom = 96;
+  const size_t n = keys.size();
+  if (n < kRadixFrom) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  uint32_t count[4][256] = {};
+  for (const uint64_t key : keys) {
+    const uint32_t high = uint32_t(key >> 32);
+    ++count[0][high & 0xff];
+    ++count[1][(high >> 8) & 0xff];
+    ++count[2][(high >> 16) & 0xff];
+    ++count[3][high >> 24];
+  }
+  scratch.resize(n);
+  for (int digit = 0; digit < 4; ++digit) {
+    const int shift = 32 + 8 * digit;
+    uint32_t* start = count[digit];
+    if (start[(keys[0] >> shift) & 0xff] == n) continue;  // every key shares this digit
+    uint32_t offset = 0;
+    for (int b = 0; b < 256; ++b) {
+      const uint32_t c = start[b];
+      start[b] = offset;
+      offset += c;
+    }
+    for (const uint64_t key : keys) scratch[start[(key >> shift) & 0xff]++] = key;
+    keys.swap(scratch);
+  }
+}
 }  // namespace
 
 // The steps of §2.2.5 on one pixel, in the workspace's buffers. PaintOrderTree selects S:
@@ -102,8 +136,9 @@ class MixedOrderSolver {
         throw std::invalid_argument("fragment depth is not a finite number");
       if (f.alpha > 0.0f) keys.push_back(uint64_t(sortable_bits(f.depth)) << 32 | uint64_t(i));
     }
-    std::sort(keys.begin(), keys.end());
+    sort_keys_by_high_half(keys, ws_.sort_scratch);
     reach_ = keys.size();
+    composited_ = reach_;
     origin_ = reach_ ? double(at_depth(0).depth) : 0.0;
     if (settings_.paint_order_window_growth > 0.0 && origin_ < 0.0)
       throw std::invalid_argument("a paint order window that grows with depth needs depths >= 0");
@@ -124,7 +159,9 @@ class MixedOrderSolver {
   // The early-out: the depth-order transmittance depends on the alphas alone. Once it falls
   // below ε at fragment k, fragments that enter the S window only after the box filter of
   // fragment k closes (and so after those of 1..k) cannot change the replacement colours of
-  // 1..k, and all that lies behind fragment k is weighted by less than ε: leave them out.
+  // 1..k, and all that lies behind fragment k is weighted by less than ε: leave them out of
+  // the final composite (colour and alpha alike, so deep samples add up to the pixel), and
+  // out of S those that enter it too late.
   void limit_to_early_out_reach() {
     const double epsilon = settings_.opaque_transmittance;
     if (epsilon <= 0.0 || reach_ == 0) return;
@@ -136,6 +173,7 @@ class MixedOrderSolver {
         size_t end = k + 1;
         while (end < reach_ && events_at(relative_depth(end)).enter < last_close) ++end;
         reach_ = end;
+        composited_ = k + 1;
         return;
       }
     }
@@ -212,8 +250,8 @@ class MixedOrderSolver {
     if (PaintOrderTree) {
       leaf_count_ = 1;
       while (leaf_count_ < n) leaf_count_ *= 2;
-      // Nodes not yet used hold no fragment; the sweep removes every fragment it inserts,
-      // which leaves the whole tree empty again for the next pixel.
+      // Nodes not yet used hold no fragment; the sweep leaves the whole tree empty again for
+      // the next pixel.
       if (ws_.tree.size() < 2 * leaf_count_) ws_.tree.resize(2 * leaf_count_, kEmptyLeaf);
     }
     // The four event positions of every fragment, in depth order, relative to the nearest
@@ -241,25 +279,28 @@ class MixedOrderSolver {
       leaves.resize(n);
       for (size_t p = 0; p < n; ++p) leaves[p] = tree_leaf(at_depth(p));
     }
-    // First sweep: the 2n events where S changes, fragments entering (z_i - d/2) and leaving
+    // First sweep: the events where S changes, fragments entering (z_i - d/2) and leaving
     // (z_i + d/2) the S window, two sorted sequences merged without branches (the next event
-    // is the smaller head, an enter on a tie: a fragment enters before it leaves). At event
-    // k, breakpoint k gets its position, the integral of S from the first event up to it,
-    // and S on the piece that follows. Every fragment that enters leaves again, which
-    // leaves the whole tree empty for the next pixel.
+    // is the smaller head, an enter on a tie: a fragment enters before it leaves). Event k
+    // records breakpoint k + 1: its position, the integral of S from the first event up to
+    // it, and S on the piece that follows. The sweep stops past the last box filter's close
+    // (the composited fragments' boxes need nothing beyond), before most of the leaving.
+    const size_t composited = composited_;
+    const double last_close = events[composited - 1].close;
     auto& breaks = ws_.breakpoints;
     // Breakpoint 0 holds S = 0 before the first event, from the first box opening (with a
     // growing window a box may open before its fragment enters, ahead of every event).
     breaks.resize(2 * n + 2);
     breaks[0] = {std::min(events[0].enter, events[0].open), kNoFragment, kNoFragment};
-    size_t entered = 0, exited = 0;
+    size_t entered = 0, exited = 0, recorded = 1;
     Rgba s = kNoFragment;         // S on the current piece
     Rgba integral = kNoFragment;  // ∫ S from the first event to `position`
     double position = events[0].enter;
-    for (size_t k = 0; k < 2 * n; ++k) {
+    for (; recorded <= 2 * n; ++recorded) {
       const double enter = events[entered].enter, exit = events[exited].exit;
       const bool enters = enter <= exit;
       const double next = enters ? enter : exit;
+      if (next > last_close) break;
       const size_t p = enters ? entered : exited;
       entered += enters;
       exited += !enters;
@@ -273,20 +314,24 @@ class MixedOrderSolver {
         const double sign = enters ? 1.0 : -1.0;
         s = add_scaled(s, sign, fragment_rgba[p]);
       }
-      breaks[k + 1] = {position, integral, s};
+      breaks[recorded] = {position, integral, s};
     }
-    breaks[2 * n + 1] = {kBeyond, integral, kNoFragment};
-    // Second sweep: ∫ S up to where each box filter opens and closes (two more sorted
-    // sequences), from the breakpoint at or before it: I(z) = I_k + (z - z_k) S_k; none opens
-    // before breakpoint 0. A branch-free merge again: each step either moves to the next breakpoint
-    // or evaluates the integral for the next box end (stored every step, kept by the last).
+    breaks[recorded] = {kBeyond, integral, kNoFragment};
+    // The fragments still in the window leave the tree at once: it is empty for the next pixel.
+    if (PaintOrderTree && exited < entered)
+      std::fill(ws_.tree.begin(), ws_.tree.begin() + ptrdiff_t(2 * leaf_count_), kEmptyLeaf);
+    // Second sweep: ∫ S up to where each composited fragment's box filter opens and closes
+    // (two more sorted sequences), from the breakpoint at or before it: I(z) = I_k + (z - z_k)
+    // S_k; none opens before breakpoint 0 nor closes after the last. A branch-free merge
+    // again: each step either moves to the next breakpoint or evaluates the integral for the
+    // next box end (stored every step, kept by the last).
     const auto integral_at = [&](size_t k, double z) {
       const Breakpoint& b = breaks[k];
       return add_scaled(b.integral, z - b.position, b.s);
     };
     const auto integrals_at = [&](double MixedOrderWorkspace::Events::*end, Rgba* out) {
       size_t k = 0;
-      for (size_t p = 0; p < n;) {
+      for (size_t p = 0; p < composited;) {
         const double z = events[p].*end;
         const bool advance = breaks[k + 1].position <= z;
         out[p] = integral_at(k, z);
@@ -295,10 +340,11 @@ class MixedOrderSolver {
       }
     };
     auto& close_integrals = ws_.close_integrals;
-    close_integrals.resize(n);
+    close_integrals.resize(composited);
     integrals_at(&MixedOrderWorkspace::Events::open, box_integrals.data());
     integrals_at(&MixedOrderWorkspace::Events::close, close_integrals.data());
-    for (size_t p = 0; p < n; ++p) box_integrals[p] = subtract(close_integrals[p], box_integrals[p]);
+    for (size_t p = 0; p < composited; ++p)
+      box_integrals[p] = subtract(close_integrals[p], box_integrals[p]);
   }
 
   // C = (c''_1, α_1) ⊕ ... ⊕ (c''_n, α_n) in depth order, c''_i = c'_i α_i / α'_i, over the
@@ -311,7 +357,7 @@ class MixedOrderSolver {
     MixedOrderPixel pixel;
     pixel.depth = empty_depth;
     constexpr double kVisibleTransmittance = 1.0 - double(kMixedOrderVisibleAlpha);
-    for (size_t p = 0; p < reach_; ++p) {
+    for (size_t p = 0; p < composited_; ++p) {
       const MixedOrderFragment& f = at_depth(p);
       const Rgba& integral = ws_.box_integrals[p];  // γd (c'_i, α'_i)
       // α'_i >= α_i > 0 in exact arithmetic (fragment i is in the S window over its own box).
@@ -342,7 +388,8 @@ class MixedOrderSolver {
   size_t count_;
   const MixedOrderSettings& settings_;
   MixedOrderWorkspace& ws_;
-  size_t reach_ = 0;       // depth-order positions [0, reach) take part
+  size_t reach_ = 0;       // depth-order positions [0, reach) take part in S
+  size_t composited_ = 0;  // and [0, composited) <= reach in the final composite
   double origin_ = 0.0;    // depth of the nearest fragment
   size_t leaf_count_ = 1;  // leaves of the paint tree, a power of two >= reach
 };

@@ -89,6 +89,7 @@ class MixedOrderWorkspace {
     Pair blue_alpha;
   };
   FrameVector<uint64_t> depth_keys;       // depth bits << 32 | input index, sorted: depth order
+  FrameVector<uint64_t> sort_scratch;     // the radix sort's second buffer
   FrameVector<uint64_t> paint_keys;       // stroke number << 32 | input index, sorted
   FrameVector<uint32_t> rank_by_input;    // per input index: rank in paint order
   FrameVector<uint32_t> rank;             // per depth-order position: leaf of the paint tree
