@@ -36,7 +36,7 @@ uint32_t sortable_bits(float value) {
 // of the high 32 bits in 8-bit digits, which skips the digits every key shares (the leading
 // bits of depths in a narrow range) and needs no unpredictable comparisons.
 void sort_keys_by_high_half(FrameVector<uint64_t>& keys, FrameVector<uint64_t>& scratch) {
-  constexpr size_t kRadixFrom = 96;
+  constexpr size_t kRadixFrom = 48;
   const size_t n = keys.size();
   if (n < kRadixFrom) {
     std::sort(keys.begin(), keys.end());
@@ -290,8 +290,11 @@ class MixedOrderSolver {
     auto& breaks = ws_.breakpoints;
     // Breakpoint 0 holds S = 0 before the first event, from the first box opening (with a
     // growing window a box may open before its fragment enters, ahead of every event).
+    auto& positions = ws_.break_positions;
     breaks.resize(2 * n + 2);
-    breaks[0] = {std::min(events[0].enter, events[0].open), kNoFragment, kNoFragment};
+    positions.resize(2 * n + 2);
+    positions[0] = std::min(events[0].enter, events[0].open);
+    breaks[0] = {kNoFragment, kNoFragment};
     size_t entered = 0, exited = 0, recorded = 1;
     Rgba s = kNoFragment;         // S on the current piece
     Rgba integral = kNoFragment;  // ∫ S from the first event to `position`
@@ -314,29 +317,25 @@ class MixedOrderSolver {
         const double sign = enters ? 1.0 : -1.0;
         s = add_scaled(s, sign, fragment_rgba[p]);
       }
-      breaks[recorded] = {position, integral, s};
+      positions[recorded] = position;
+      breaks[recorded] = {integral, s};
     }
-    breaks[recorded] = {kBeyond, integral, kNoFragment};
+    positions[recorded] = kBeyond;
     // The fragments still in the window leave the tree at once: it is empty for the next pixel.
     if (PaintOrderTree && exited < entered)
       std::fill(ws_.tree.begin(), ws_.tree.begin() + ptrdiff_t(2 * leaf_count_), kEmptyLeaf);
     // Second sweep: ∫ S up to where each composited fragment's box filter opens and closes
     // (two more sorted sequences), from the breakpoint at or before it: I(z) = I_k + (z - z_k)
-    // S_k; none opens before breakpoint 0 nor closes after the last. A branch-free merge
-    // again: each step either moves to the next breakpoint or evaluates the integral for the
-    // next box end (stored every step, kept by the last).
-    const auto integral_at = [&](size_t k, double z) {
-      const Breakpoint& b = breaks[k];
-      return add_scaled(b.integral, z - b.position, b.s);
-    };
+    // S_k; none opens before breakpoint 0 nor closes after the last. The breakpoint is found
+    // by walking forward over the positions, kept apart from the rest (a short walk, often
+    // none, whose branch costs less than a branch-free merge step per breakpoint).
     const auto integrals_at = [&](double MixedOrderWorkspace::Events::*end, Rgba* out) {
       size_t k = 0;
-      for (size_t p = 0; p < composited;) {
+      for (size_t p = 0; p < composited; ++p) {
         const double z = events[p].*end;
-        const bool advance = breaks[k + 1].position <= z;
-        out[p] = integral_at(k, z);
-        k += advance;
-        p += !advance;
+        while (positions[k + 1] <= z) ++k;
+        const Breakpoint& b = breaks[k];
+        out[p] = add_scaled(b.integral, z - positions[k], b.s);
       }
     };
     auto& close_integrals = ws_.close_integrals;

@@ -107,13 +107,13 @@ class MixedOrderWorkspace {
   FrameVector<TreeNode> tree;             // binary tree over ranks, root at 1
   FrameVector<Rgba> box_integrals;        // per depth-order position: γd(z_i) (c'_i, α'_i)
   FrameVector<TreeNode> leaves;           // per depth-order position: (c_i, α_i) as a leaf
-  // Where S changes: the event's depth, ∫ S from the first event to it, and S after it.
+  // Where S changes: ∫ S from the first event to the breakpoint, and S after it.
   struct Breakpoint {
-    double position;
     Rgba integral;
     Rgba s;
   };
   FrameVector<Breakpoint> breakpoints;
+  FrameVector<double> break_positions;    // per breakpoint: its depth
   FrameVector<Rgba> close_integrals;      // per depth-order position: ∫ S to its box's close
 };
 
