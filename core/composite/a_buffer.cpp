@@ -12,19 +12,17 @@ void TileABuffer::fill(const SplatList& splats, const uint32_t* splats_begin,
   rect_ = rect;
   arrivals_.clear();
   arrival_pixels_.clear();
-  arrival_pass_counts_.clear();
   // Room for the bound at once: the buffers never grow past it by doubling.
   const size_t bound = fragment_bound(splats, splats_begin, splats_end, rect);
   arrivals_.reserve(bound);
   arrival_pixels_.reserve(bound);
+  // Rasterisation keeps only the splat and the alpha of each fragment (8 bytes, not a whole
+  // fragment): the rest comes from the splat when the fragments are grouped by pixel.
   for (const uint32_t* index = splats_begin; index != splats_end; ++index) {
-    const Splat& splat = splats[*index];
-    rasterize_splat(splat, shading, rect, [&](int x, int y, float alpha) {
-      arrivals_.push_back({splat.color * alpha, alpha, splat.depth, splat.stroke_number});
+    rasterize_splat(splats[*index], shading, rect, [&](int x, int y, float alpha) {
+      arrivals_.push_back({*index, alpha});
       arrival_pixels_.push_back(uint32_t(pixel(x - rect.x0, y - rect.y0)));
     });
-    if (stroke_pass_count)
-      arrival_pass_counts_.resize(arrivals_.size(), stroke_pass_count[splat.stroke]);
   }
   // A stable counting sort by pixel: count, prefix-sum into start offsets, scatter (each
   // pixel's offset then points at its end), and shift the offsets back to the starts.
@@ -33,11 +31,13 @@ void TileABuffer::fill(const SplatList& splats, const uint32_t* splats_begin,
   for (const uint32_t p : arrival_pixels_) ++first_[p + 1];
   for (size_t p = 1; p <= pixels; ++p) first_[p] += first_[p - 1];
   fragments_.resize(arrivals_.size());
-  pass_counts_.resize(arrival_pass_counts_.size());
+  pass_counts_.resize(stroke_pass_count ? arrivals_.size() : 0);
   for (size_t k = 0; k < arrivals_.size(); ++k) {
     const size_t slot = first_[arrival_pixels_[k]]++;
-    fragments_[slot] = arrivals_[k];
-    if (stroke_pass_count) pass_counts_[slot] = arrival_pass_counts_[k];
+    const Arrival arrival = arrivals_[k];
+    const Splat& splat = splats[arrival.splat];
+    fragments_[slot] = {splat.color * arrival.alpha, arrival.alpha, splat.depth, splat.stroke_number};
+    if (stroke_pass_count) pass_counts_[slot] = stroke_pass_count[splat.stroke];
   }
   for (size_t p = pixels; p > 0; --p) first_[p] = first_[p - 1];
   first_[0] = 0;

@@ -44,19 +44,24 @@ class TileABuffer {
     return pass_counts_.data() + first_[pixel(x, y)];
   }
 
-  // Bytes a fragment occupies while the buffer fills (arrival list, pixel index, grouped
-  // copy, pass counts).
+  // One rasterised fragment before grouping: its splat (an index into the fill's splats)
+  // and its alpha.
+  struct Arrival {
+    uint32_t splat;
+    float alpha;
+  };
+  // Bytes a fragment occupies while the buffer fills (arrival, pixel index, grouped
+  // fragment, pass count).
   static constexpr size_t kBytesPerFragment =
-      2 * sizeof(MixedOrderFragment) + sizeof(uint32_t) + 2 * sizeof(uint16_t);
+      sizeof(Arrival) + sizeof(uint32_t) + sizeof(MixedOrderFragment) + sizeof(uint16_t);
 
  private:
   size_t pixel(int x, int y) const { return size_t(y) * size_t(rect_.width) + size_t(x); }
   PixelRect rect_;
-  FrameVector<MixedOrderFragment> arrivals_;  // in arrival order
+  FrameVector<Arrival> arrivals_;             // in arrival order
   FrameVector<uint32_t> arrival_pixels_;      // rect pixel of each arrival
   FrameVector<uint32_t> first_;               // pixel p's fragments: [first[p], first[p + 1])
   FrameVector<MixedOrderFragment> fragments_; // grouped by pixel, arrival order kept
-  FrameVector<uint16_t> arrival_pass_counts_; // opacity pass count of each arrival
   FrameVector<uint16_t> pass_counts_;         // grouped like fragments_
 };
 

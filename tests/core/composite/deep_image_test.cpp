@@ -49,7 +49,9 @@ TEST(DeepImage, FlatteningTheSamplesGivesTheCombinedImage) {
         Vec4f flat(0.0f);
         const DeepSample* samples = deep.samples(x, y);
         for (size_t s = 0; s < deep.sample_count(x, y); ++s) {
-          if (s > 0) EXPECT_LE(samples[s - 1].depth, samples[s].depth);
+          if (s > 0) {
+            EXPECT_LE(samples[s - 1].depth, samples[s].depth);
+          }
           flat += (1.0f - flat.w) * Vec4f(samples[s].color, samples[s].alpha);
         }
         const Vec4f combined = renderer.combined().at(x, y);
