@@ -197,15 +197,15 @@ class MixedOrderSolver {
       for (size_t i = 0; i < count_; ++i)
         if (rank_by_input[i]) rank_by_input[i] = next++;
     } else {
-      // (stroke number with its sign bit flipped) << 32 | input index sorts in paint order.
+      // (stroke number with its sign bit flipped) << 32 | input index sorts in paint order;
+      // made in input order, so that sorting the stroke numbers alone keeps ties in it.
       auto& keys = ws_.paint_keys;
       keys.clear();
-      for (size_t p = 0; p < reach_; ++p) {
-        const size_t i = input_index(p);
-        keys.push_back(uint64_t(uint32_t(fragments_[i].stroke_number) ^ 0x80000000u) << 32 |
-                       uint64_t(i));
-      }
-      std::sort(keys.begin(), keys.end());
+      for (size_t i = 0; i < count_; ++i)
+        if (rank_by_input[i])
+          keys.push_back(uint64_t(uint32_t(fragments_[i].stroke_number) ^ 0x80000000u) << 32 |
+                         uint64_t(i));
+      sort_keys_by_high_half(keys, ws_.sort_scratch);
       for (size_t r = 0; r < keys.size(); ++r)
         rank_by_input[size_t(keys[r] & 0xffffffffu)] = uint32_t(r);
     }
@@ -236,13 +236,12 @@ class MixedOrderSolver {
     return value;
   }
 
-  // γd(z_i) (c'_i, α'_i) of §2.2.5 for every kept fragment (the factor cancels in c'_i / α'_i).
-  // A sweep over the events where fragment i enters and leaves the S window (z_i ± d/2 for a
-  // constant window) and where its box filter opens and closes (z_i ± γd/2): between two
-  // consecutive events S is constant, so the integral of S from the first event grows by
-  // S × length, and fragment i's box integral is the integral where its box closes minus the
-  // integral where it opens. At most 4n sub-intervals, O(1) each, plus an O(log n) tree
-  // update per entering or leaving fragment.
+  // γd(z_i) (c'_i, α'_i) of §2.2.5 for every composited fragment (the factor cancels in
+  // c'_i / α'_i). A sweep over the events where fragment i enters and leaves the S window
+  // (z_i ± d/2 for a constant window): between two consecutive events S is constant, so the
+  // integral of S from the first event grows by S × length; an O(log n) tree update per
+  // event. Then fragment i's box integral is that integral where its box filter closes
+  // (z_i + γd/2) minus where it opens (z_i - γd/2), each found from the breakpoint before.
   template <bool PaintOrderTree>
   void integrate_replacement_colors() {
     const size_t n = reach_;

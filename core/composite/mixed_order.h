@@ -44,9 +44,10 @@ struct MixedOrderSettings {
   double smoothing = 0.5;
   // ε of the early-out: once the depth-order transmittance Π(1 - α_j) over the nearest k
   // fragments falls below ε, only fragments whose S windows overlap the box filters of
-  // fragments 1..k take part (the others cannot reach those replacement colours, and
-  // everything behind fragment k is weighted by less than ε), so every channel of the result
-  // is within ε of the exact C. 0 computes C exactly. In [0, 1).
+  // fragments 1..k take part in S (the others cannot reach those replacement colours), and
+  // only fragments 1..k in the final composite and the deep samples (everything behind
+  // fragment k is weighted by less than ε), so every channel of the result is within ε of
+  // the exact C. 0 computes C exactly. In [0, 1).
   double opaque_transmittance = 1.0 / 1024.0;
 };
 
