@@ -102,8 +102,9 @@ class MixedOrderWorkspace {
   FrameVector<Events> events;
   FrameVector<Rgba> fragment_rgba;        // depth only, per depth-order position: (c_i, α_i)
   // A node of the paint tree: premultiplied (r, g, b, α) in single precision, one SSE vector.
-  // The fragments' own values are floats, and in this form a composite only ever adds
-  // (c1 + (1 - α1) c2): nothing cancels, however transparent the paint.
+  // The fragments' own values are floats, and in this form a composite, c1 + c2 - α1 c2,
+  // loses nothing however transparent the paint (the difference only removes a part of c2
+  // no larger than c2 itself: the error stays within a float's of the result's terms).
   typedef float TreeNode __attribute__((vector_size(16)));
   FrameVector<TreeNode> tree;             // binary tree over ranks, root at 1
   FrameVector<Rgba> box_integrals;        // per depth-order position: γd(z_i) (c'_i, α'_i)
