@@ -31,6 +31,40 @@ uint32_t sortable_bits(float value) {
   std::memcpy(&bits, &value, sizeof bits);
   return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
 }
+// Sorts keys (high half: the order, low half: an index already increasing) in increasing
+// order. Short lists by std::sort; long ones by a stable least-significant-digit radix sort
+// of the high 32 bits in 8-bit digits, which skips the digits every key shares (the leading
+// bits of depths in a narrow range) and needs no unpredictable comparisons.
+void sort_keys_by_high_half(FrameVector<uint64_t>& keys, FrameVector<uint64_t>& scratch) {
+  constexpr size_t kRadixFrom = 48;
+  const size_t n = keys.size();
+  if (n < kRadixFrom) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  uint32_t count[4][256] = {};
+  for (const uint64_t key : keys) {
+    const uint32_t high = uint32_t(key >> 32);
+    ++count[0][high & 0xff];
+    ++count[1][(high >> 8) & 0xff];
+    ++count[2][(high >> 16) & 0xff];
+    ++count[3][high >> 24];
+  }
+  scratch.resize(n);
+  for (int digit = 0; digit < 4; ++digit) {
+    const int shift = 32 + 8 * digit;
+    uint32_t* start = count[digit];
+    if (start[(keys[0] >> shift) & 0xff] == n) continue;  // every key shares this digit
+    uint32_t offset = 0;
+    for (int b = 0; b < 256; ++b) {
+      const uint32_t c = start[b];
+      start[b] = offset;
+      offset += c;
+    }
+    for (const uint64_t key : keys) scratch[start[(key >> shift) & 0xff]++] = key;
+    keys.swap(scratch);
+  }
+}
 }  // namespace
 
 // The steps of §2.2.5 on one pixel, in the workspace's buffers. PaintOrderTree selects S:
@@ -69,9 +103,16 @@ class MixedOrderSolver {
     return {a.red_green + w * b.red_green, a.blue_alpha + w * b.blue_alpha};
   }
   using TreeNode = MixedOrderWorkspace::TreeNode;
+  typedef int32_t Lanes __attribute__((vector_size(16)));
+  using Breakpoint = MixedOrderWorkspace::Breakpoint;
   static constexpr TreeNode kEmptyLeaf{0.0f, 0.0f, 0.0f, 0.0f};  // no fragment
   // top ⊕ bottom = top + (1 - α_top) bottom (§2.2.1, premultiplied), all four lanes at once.
-  static TreeNode over(TreeNode top, TreeNode bottom) { return top + (1.0f - top[3]) * bottom; }
+  // As top + bottom - α_top bottom: the latency from top is a broadcast, a product and a
+  // difference (the sum runs beside them), which matters on the tree's path to the root.
+  static TreeNode over(TreeNode top, TreeNode bottom) {
+    const TreeNode alpha_top = __builtin_shuffle(top, Lanes{3, 3, 3, 3});
+    return (top + bottom) - alpha_top * bottom;
+  }
   static TreeNode tree_leaf(const MixedOrderFragment& f) {
     return TreeNode{f.color.x, f.color.y, f.color.z, f.alpha};
   }
@@ -95,8 +136,9 @@ class MixedOrderSolver {
         throw std::invalid_argument("fragment depth is not a finite number");
       if (f.alpha > 0.0f) keys.push_back(uint64_t(sortable_bits(f.depth)) << 32 | uint64_t(i));
     }
-    std::sort(keys.begin(), keys.end());
+    sort_keys_by_high_half(keys, ws_.sort_scratch);
     reach_ = keys.size();
+    composited_ = reach_;
     origin_ = reach_ ? double(at_depth(0).depth) : 0.0;
     if (settings_.paint_order_window_growth > 0.0 && origin_ < 0.0)
       throw std::invalid_argument("a paint order window that grows with depth needs depths >= 0");
@@ -117,7 +159,9 @@ class MixedOrderSolver {
   // The early-out: the depth-order transmittance depends on the alphas alone. Once it falls
   // below ε at fragment k, fragments that enter the S window only after the box filter of
   // fragment k closes (and so after those of 1..k) cannot change the replacement colours of
-  // 1..k, and all that lies behind fragment k is weighted by less than ε: leave them out.
+  // 1..k, and all that lies behind fragment k is weighted by less than ε: leave them out of
+  // the final composite (colour and alpha alike, so deep samples add up to the pixel), and
+  // out of S those that enter it too late.
   void limit_to_early_out_reach() {
     const double epsilon = settings_.opaque_transmittance;
     if (epsilon <= 0.0 || reach_ == 0) return;
@@ -129,6 +173,7 @@ class MixedOrderSolver {
         size_t end = k + 1;
         while (end < reach_ && events_at(relative_depth(end)).enter < last_close) ++end;
         reach_ = end;
+        composited_ = k + 1;
         return;
       }
     }
@@ -152,15 +197,15 @@ class MixedOrderSolver {
       for (size_t i = 0; i < count_; ++i)
         if (rank_by_input[i]) rank_by_input[i] = next++;
     } else {
-      // (stroke number with its sign bit flipped) << 32 | input index sorts in paint order.
+      // (stroke number with its sign bit flipped) << 32 | input index sorts in paint order;
+      // made in input order, so that sorting the stroke numbers alone keeps ties in it.
       auto& keys = ws_.paint_keys;
       keys.clear();
-      for (size_t p = 0; p < reach_; ++p) {
-        const size_t i = input_index(p);
-        keys.push_back(uint64_t(uint32_t(fragments_[i].stroke_number) ^ 0x80000000u) << 32 |
-                       uint64_t(i));
-      }
-      std::sort(keys.begin(), keys.end());
+      for (size_t i = 0; i < count_; ++i)
+        if (rank_by_input[i])
+          keys.push_back(uint64_t(uint32_t(fragments_[i].stroke_number) ^ 0x80000000u) << 32 |
+                         uint64_t(i));
+      sort_keys_by_high_half(keys, ws_.sort_scratch);
       for (size_t r = 0; r < keys.size(); ++r)
         rank_by_input[size_t(keys[r] & 0xffffffffu)] = uint32_t(r);
     }
@@ -170,23 +215,33 @@ class MixedOrderSolver {
 
   // Leaf `rank` of the paint tree set to `value`, and the path to the root recomputed: every
   // node holds the composite of its children in reverse order, the right child (later
-  // strokes) on top. Both children are read back from memory: choosing the sibling by the
-  // parity of the node on the path would mispredict half the time, and costs more.
-  void set_leaf(size_t rank, TreeNode value) {
+  // strokes) on top. The new value climbs in a register and is stored on the way; only the
+  // siblings are loaded (their addresses depend on the rank alone, so the loads issue ahead
+  // of the chain), and the parity of the node picks top and bottom by masks, not branches.
+  // Returns the new root, S.
+  TreeNode set_leaf(size_t rank, TreeNode value) {
+    typedef int32_t Mask __attribute__((vector_size(16)));
     TreeNode* tree = ws_.tree.data();
     size_t node = leaf_count_ + rank;
     tree[node] = value;
-    for (node >>= 1; node != 0; node >>= 1)
-      tree[node] = over(tree[2 * node + 1], tree[2 * node]);
+    for (; node > 1; node >>= 1) {
+      const TreeNode sibling = tree[node ^ 1];
+      const Mask is_right = Mask{} - Mask{1, 1, 1, 1} * int32_t(node & 1);  // all ones: on top
+      const Mask mine = Mask(value), theirs = Mask(sibling);
+      const TreeNode top = TreeNode((mine & is_right) | (theirs & ~is_right));
+      const TreeNode bottom = TreeNode((theirs & is_right) | (mine & ~is_right));
+      value = over(top, bottom);
+      tree[node >> 1] = value;
+    }
+    return value;
   }
 
-  // γd(z_i) (c'_i, α'_i) of §2.2.5 for every kept fragment (the factor cancels in c'_i / α'_i).
-  // A sweep over the events where fragment i enters and leaves the S window (z_i ± d/2 for a
-  // constant window) and where its box filter opens and closes (z_i ± γd/2): between two
-  // consecutive events S is constant, so the integral of S from the first event grows by
-  // S × length, and fragment i's box integral is the integral where its box closes minus the
-  // integral where it opens. At most 4n sub-intervals, O(1) each, plus an O(log n) tree
-  // update per entering or leaving fragment.
+  // γd(z_i) (c'_i, α'_i) of §2.2.5 for every composited fragment (the factor cancels in
+  // c'_i / α'_i). A sweep over the events where fragment i enters and leaves the S window
+  // (z_i ± d/2 for a constant window): between two consecutive events S is constant, so the
+  // integral of S from the first event grows by S × length; an O(log n) tree update per
+  // event. Then fragment i's box integral is that integral where its box filter closes
+  // (z_i + γd/2) minus where it opens (z_i - γd/2), each found from the breakpoint before.
   template <bool PaintOrderTree>
   void integrate_replacement_colors() {
     const size_t n = reach_;
@@ -194,8 +249,8 @@ class MixedOrderSolver {
     if (PaintOrderTree) {
       leaf_count_ = 1;
       while (leaf_count_ < n) leaf_count_ *= 2;
-      // Nodes not yet used hold no fragment; the sweep removes every fragment it inserts,
-      // which leaves the whole tree empty again for the next pixel.
+      // Nodes not yet used hold no fragment; the sweep leaves the whole tree empty again for
+      // the next pixel.
       if (ws_.tree.size() < 2 * leaf_count_) ws_.tree.resize(2 * leaf_count_, kEmptyLeaf);
     }
     // The four event positions of every fragment, in depth order, relative to the nearest
@@ -217,37 +272,77 @@ class MixedOrderSolver {
     constexpr double kBeyond = std::numeric_limits<double>::infinity();
     // A sentinel after the last fragment, whose events never come.
     events[n] = {kBeyond, kBeyond, kBeyond, kBeyond};
-    size_t entered = 0, exited = 0, opened = 0, closed = 0;
-    Rgba s = kNoFragment;         // S on the current sub-interval
+    // The leaves in depth order, so that an entering fragment's value is one load away.
+    auto& leaves = ws_.leaves;
+    if (PaintOrderTree) {
+      leaves.resize(n);
+      for (size_t p = 0; p < n; ++p) leaves[p] = tree_leaf(at_depth(p));
+    }
+    // First sweep: the events where S changes, fragments entering (z_i - d/2) and leaving
+    // (z_i + d/2) the S window, two sorted sequences merged without branches (the next event
+    // is the smaller head, an enter on a tie: a fragment enters before it leaves). Event k
+    // records breakpoint k + 1: its position, the integral of S from the first event up to
+    // it, and S on the piece that follows. The sweep stops past the last box filter's close
+    // (the composited fragments' boxes need nothing beyond), before most of the leaving.
+    const size_t composited = composited_;
+    const double last_close = events[composited - 1].close;
+    auto& breaks = ws_.breakpoints;
+    // Breakpoint 0 holds S = 0 before the first event, from the first box opening (with a
+    // growing window a box may open before its fragment enters, ahead of every event).
+    auto& positions = ws_.break_positions;
+    breaks.resize(2 * n + 2);
+    positions.resize(2 * n + 2);
+    positions[0] = std::min(events[0].enter, events[0].open);
+    breaks[0] = {kNoFragment, kNoFragment};
+    size_t entered = 0, exited = 0, recorded = 1;
+    Rgba s = kNoFragment;         // S on the current piece
     Rgba integral = kNoFragment;  // ∫ S from the first event to `position`
     double position = events[0].enter;
-    while (closed < n) {
-      // The next event; since γ <= 1 each fragment's events come in the order enter, open,
-      // close, exit, and every sequence is in depth order.
-      const double next = std::min(std::min(events[entered].enter, events[opened].open),
-                                   std::min(events[closed].close, events[exited].exit));
+    for (; recorded <= 2 * n; ++recorded) {
+      const double enter = events[entered].enter, exit = events[exited].exit;
+      const bool enters = enter <= exit;
+      const double next = enters ? enter : exit;
+      if (next > last_close) break;
+      const size_t p = enters ? entered : exited;
+      entered += enters;
+      exited += !enters;
       integral = add_scaled(integral, next - position, s);
       position = next;
-      for (; events[entered].enter <= position; ++entered) {
-        if (PaintOrderTree)
-          set_leaf(ws_.rank[entered], tree_leaf(at_depth(entered)));
-        else
-          s = add(s, fragment_rgba[entered]);
+      if (PaintOrderTree) {
+        typedef int32_t Mask __attribute__((vector_size(16)));
+        const Mask keep = Mask{} - Mask{1, 1, 1, 1} * int32_t(enters);
+        s = to_rgba(set_leaf(ws_.rank[p], TreeNode(Mask(leaves[p]) & keep)));
+      } else {
+        const double sign = enters ? 1.0 : -1.0;
+        s = add_scaled(s, sign, fragment_rgba[p]);
       }
-      for (; events[exited].exit <= position; ++exited) {
-        if (PaintOrderTree)
-          set_leaf(ws_.rank[exited], kEmptyLeaf);
-        else
-          s = subtract(s, fragment_rgba[exited]);
-      }
-      for (; events[opened].open <= position; ++opened) box_integrals[opened] = integral;
-      for (; events[closed].close <= position; ++closed)
-        box_integrals[closed] = subtract(integral, box_integrals[closed]);
-      if (PaintOrderTree) s = to_rgba(ws_.tree[1]);
+      positions[recorded] = position;
+      breaks[recorded] = {integral, s};
     }
-    // The fragments still in the S window leave it, emptying the tree.
-    if (PaintOrderTree)
-      for (; exited < entered; ++exited) set_leaf(ws_.rank[exited], kEmptyLeaf);
+    positions[recorded] = kBeyond;
+    // The fragments still in the window leave the tree at once: it is empty for the next pixel.
+    if (PaintOrderTree && exited < entered)
+      std::fill(ws_.tree.begin(), ws_.tree.begin() + ptrdiff_t(2 * leaf_count_), kEmptyLeaf);
+    // Second sweep: ∫ S up to where each composited fragment's box filter opens and closes
+    // (two more sorted sequences), from the breakpoint at or before it: I(z) = I_k + (z - z_k)
+    // S_k; none opens before breakpoint 0 nor closes after the last. The breakpoint is found
+    // by walking forward over the positions, kept apart from the rest (a short walk, often
+    // none, whose branch costs less than a branch-free merge step per breakpoint).
+    const auto integrals_at = [&](double MixedOrderWorkspace::Events::*end, Rgba* out) {
+      size_t k = 0;
+      for (size_t p = 0; p < composited; ++p) {
+        const double z = events[p].*end;
+        while (positions[k + 1] <= z) ++k;
+        const Breakpoint& b = breaks[k];
+        out[p] = add_scaled(b.integral, z - positions[k], b.s);
+      }
+    };
+    auto& close_integrals = ws_.close_integrals;
+    close_integrals.resize(composited);
+    integrals_at(&MixedOrderWorkspace::Events::open, box_integrals.data());
+    integrals_at(&MixedOrderWorkspace::Events::close, close_integrals.data());
+    for (size_t p = 0; p < composited; ++p)
+      box_integrals[p] = subtract(close_integrals[p], box_integrals[p]);
   }
 
   // C = (c''_1, α_1) ⊕ ... ⊕ (c''_n, α_n) in depth order, c''_i = c'_i α_i / α'_i, over the
@@ -260,7 +355,7 @@ class MixedOrderSolver {
     MixedOrderPixel pixel;
     pixel.depth = empty_depth;
     constexpr double kVisibleTransmittance = 1.0 - double(kMixedOrderVisibleAlpha);
-    for (size_t p = 0; p < reach_; ++p) {
+    for (size_t p = 0; p < composited_; ++p) {
       const MixedOrderFragment& f = at_depth(p);
       const Rgba& integral = ws_.box_integrals[p];  // γd (c'_i, α'_i)
       // α'_i >= α_i > 0 in exact arithmetic (fragment i is in the S window over its own box).
@@ -291,7 +386,8 @@ class MixedOrderSolver {
   size_t count_;
   const MixedOrderSettings& settings_;
   MixedOrderWorkspace& ws_;
-  size_t reach_ = 0;       // depth-order positions [0, reach) take part
+  size_t reach_ = 0;       // depth-order positions [0, reach) take part in S
+  size_t composited_ = 0;  // and [0, composited) <= reach in the final composite
   double origin_ = 0.0;    // depth of the nearest fragment
   size_t leaf_count_ = 1;  // leaves of the paint tree, a power of two >= reach
 };

@@ -44,9 +44,10 @@ struct MixedOrderSettings {
   double smoothing = 0.5;
   // ε of the early-out: once the depth-order transmittance Π(1 - α_j) over the nearest k
   // fragments falls below ε, only fragments whose S windows overlap the box filters of
-  // fragments 1..k take part (the others cannot reach those replacement colours, and
-  // everything behind fragment k is weighted by less than ε), so every channel of the result
-  // is within ε of the exact C. 0 computes C exactly. In [0, 1).
+  // fragments 1..k take part in S (the others cannot reach those replacement colours), and
+  // only fragments 1..k in the final composite and the deep samples (everything behind
+  // fragment k is weighted by less than ε), so every channel of the result is within ε of
+  // the exact C. 0 computes C exactly. In [0, 1).
   double opaque_transmittance = 1.0 / 1024.0;
 };
 
@@ -89,6 +90,7 @@ class MixedOrderWorkspace {
     Pair blue_alpha;
   };
   FrameVector<uint64_t> depth_keys;       // depth bits << 32 | input index, sorted: depth order
+  FrameVector<uint64_t> sort_scratch;     // the radix sort's second buffer
   FrameVector<uint64_t> paint_keys;       // stroke number << 32 | input index, sorted
   FrameVector<uint32_t> rank_by_input;    // per input index: rank in paint order
   FrameVector<uint32_t> rank;             // per depth-order position: leaf of the paint tree
@@ -100,11 +102,21 @@ class MixedOrderWorkspace {
   FrameVector<Events> events;
   FrameVector<Rgba> fragment_rgba;        // depth only, per depth-order position: (c_i, α_i)
   // A node of the paint tree: premultiplied (r, g, b, α) in single precision, one SSE vector.
-  // The fragments' own values are floats, and in this form a composite only ever adds
-  // (c1 + (1 - α1) c2): nothing cancels, however transparent the paint.
+  // The fragments' own values are floats, and in this form a composite, c1 + c2 - α1 c2,
+  // loses nothing however transparent the paint (the difference only removes a part of c2
+  // no larger than c2 itself: the error stays within a float's of the result's terms).
   typedef float TreeNode __attribute__((vector_size(16)));
   FrameVector<TreeNode> tree;             // binary tree over ranks, root at 1
   FrameVector<Rgba> box_integrals;        // per depth-order position: γd(z_i) (c'_i, α'_i)
+  FrameVector<TreeNode> leaves;           // per depth-order position: (c_i, α_i) as a leaf
+  // Where S changes: ∫ S from the first event to the breakpoint, and S after it.
+  struct Breakpoint {
+    Rgba integral;
+    Rgba s;
+  };
+  FrameVector<Breakpoint> breakpoints;
+  FrameVector<double> break_positions;    // per breakpoint: its depth
+  FrameVector<Rgba> close_integrals;      // per depth-order position: ∫ S to its box's close
 };
 
 // C(f_1, ..., f_n) of §2.2.5 for `count` fragments of one pixel, in any order: the paint order
