@@ -3,8 +3,11 @@ add_executable(impasto_bench_stamping stamping_bench.cpp synthetic_painting.cpp)
 target_link_libraries(impasto_bench_stamping PRIVATE impasto_core)
 add_executable(impasto_bench_stamping_properties stamping_properties_bench.cpp)
 target_link_libraries(impasto_bench_stamping_properties PRIVATE impasto_core)
+# The per-pixel methods both compositing benchmarks time (the floor, depth offset, mixed order).
+add_library(impasto_bench_compositing_methods STATIC compositing_methods.cpp)
+target_link_libraries(impasto_bench_compositing_methods PUBLIC impasto_core)
 add_executable(impasto_bench_compositing compositing_bench.cpp synthetic_painting.cpp)
-target_link_libraries(impasto_bench_compositing PRIVATE impasto_core)
+target_link_libraries(impasto_bench_compositing PRIVATE impasto_bench_compositing_methods)
 add_executable(impasto_bench_embedding_tools embedding_tools_bench.cpp)
 target_link_libraries(impasto_bench_embedding_tools PRIVATE impasto_core)
 add_executable(impasto_bench_animation animation_bench.cpp)
@@ -16,8 +19,8 @@ target_link_libraries(impasto_bench_motion PRIVATE impasto_core)
 # The compositing benchmark on the default sample, read from a sample strokes file that
 # export_sample_strokes.py writes (scripts/bench compositing_sample generates it in
 # bench_data/ when it is missing or older than the scripts that make it).
-add_library(impasto_sample_painting STATIC sample_strokes_file.cpp compositing_methods.cpp)
-target_link_libraries(impasto_sample_painting PUBLIC impasto_core)
+add_library(impasto_sample_painting STATIC sample_strokes_file.cpp)
+target_link_libraries(impasto_sample_painting PUBLIC impasto_bench_compositing_methods)
 add_executable(impasto_bench_compositing_sample compositing_sample_bench.cpp)
 target_link_libraries(impasto_bench_compositing_sample PRIVATE impasto_sample_painting)
 target_compile_definitions(impasto_bench_compositing_sample PRIVATE
