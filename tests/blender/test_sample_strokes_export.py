@@ -104,8 +104,7 @@ def test_export_reads_back_as_the_engine_renders(scene, tmp_path):
         np.testing.assert_array_equal(from_file.project(points), engine.project(points))
 
     # The C++ reader: every view renders to the engine's image.
-    if not os.path.exists(CHECKER):
-        pytest.skip(f"the benchmarks are not built ({CHECKER} is missing)")
+    assert os.path.exists(CHECKER), f"the benchmarks are not built ({CHECKER} is missing)"
     checked = subprocess.run([CHECKER, "--check", path], capture_output=True, text=True)
     assert checked.returncode == 0, checked.stderr
     lines = dict(line.split(": ", 1) for line in checked.stdout.splitlines())
@@ -132,6 +131,5 @@ def test_python_reader_refuses_a_truncated_file(scene, tmp_path):
         path.write_bytes(data[:length])
         with pytest.raises(ValueError, match="truncated"):
             file_format.read(str(path))
-    if os.path.exists(CHECKER):
-        checked = subprocess.run([CHECKER, "--check", str(path)], capture_output=True, text=True)
-        assert checked.returncode == 1 and "truncated" in checked.stderr
+    checked = subprocess.run([CHECKER, "--check", str(path)], capture_output=True, text=True)
+    assert checked.returncode == 1 and "truncated" in checked.stderr
