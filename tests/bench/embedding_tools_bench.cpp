@@ -8,6 +8,7 @@
 #include "embedding/analytic_fields.h"
 #include "embedding/embedding_tools.h"
 #include "median_seconds.h"
+#include "../core/embedding/stroke_turning.h"
 
 #include <algorithm>
 #include <chrono>
@@ -47,17 +48,6 @@ PaintedStroke wavy_stroke(std::mt19937& rng, const Vec2& start, double angle, do
   }
   s.width_px = 12.0;
   return s;
-}
-
-// The largest turning angle (radians) between consecutive segments.
-double largest_turn(const std::vector<Vec3>& p) {
-  double worst = 0.0;
-  for (size_t k = 0; k + 2 < p.size(); ++k) {
-    const Vec3 a = p[k + 1] - p[k], b = p[k + 2] - p[k + 1];
-    const double c = glm::dot(a, b) / (glm::length(a) * glm::length(b));
-    worst = std::max(worst, std::acos(std::clamp(c, -1.0, 1.0)));
-  }
-  return worst;
 }
 
 struct Measured {
@@ -127,7 +117,7 @@ int main() {
     double largest_turn_deg = 0.0;
     for (const PaintedStroke& p : leaving)
       for (const EmbeddedStroke& e : embed_level_set(*field, camera, p, {}).strokes)
-        largest_turn_deg = std::max(largest_turn_deg, largest_turn(e.position) * 180.0 / 3.141592653589793);
+        largest_turn_deg = std::max(largest_turn_deg, test::largest_turn(e.position) * 180.0 / 3.141592653589793);
     std::printf("embed_level_set_leaving%s_largest_turn_deg: %.2f\n", suffix, largest_turn_deg);
     report("embed_hair", measure(hairs, [&](const PaintedStroke& p) { return embed_hair(*field, camera, p, cross); }));
     report("embed_feather", measure(hairs, [&](const PaintedStroke& p) { return embed_feather(*field, camera, p, cross); }));

@@ -2,6 +2,7 @@
 
 #include "../canvas/test_meshes.h"
 #include "../test_util.h"
+#include "stroke_turning.h"
 #include "canvas/proxy_distance.h"
 #include "embedding/analytic_fields.h"
 
@@ -50,17 +51,6 @@ void expect_projects_back(const Camera& camera, const EmbeddingResult& result, d
       EXPECT_GT(p.depth, 0.0);
     }
   }
-}
-
-// The largest turning angle (radians) between consecutive segments of a stroke.
-double largest_turn(const std::vector<Vec3>& p) {
-  double worst = 0.0;
-  for (size_t k = 0; k + 2 < p.size(); ++k) {
-    const Vec3 a = p[k + 1] - p[k], b = p[k + 2] - p[k + 1];
-    const double c = glm::dot(a, b) / (glm::length(a) * glm::length(b));
-    worst = std::max(worst, std::acos(std::clamp(c, -1.0, 1.0)));
-  }
-  return worst;
 }
 
 TEST(LevelSetTool, PointsInsideTheSilhouetteLieOnTheLevel) {
@@ -138,13 +128,13 @@ TEST(LevelSetTool, StrokeLeavingTheSilhouetteHasNoCorner) {
   ASSERT_EQ(result.strokes.size(), 1u);
   expect_projects_back(camera, result, stroke.width_px);
   const std::vector<Vec3>& p = result.strokes[0].position;
-  EXPECT_LT(largest_turn(p), 15.0 * kPi / 180.0);
+  EXPECT_LT(test::largest_turn(p), 15.0 * kPi / 180.0);
   // Without the angle term the points off the silhouette jump to their closest approach,
   // roughly perpendicular to the surface: the angle term is what removes that corner.
   LevelSetTool level_only;
   level_only.angle_weight = 0.0;
   const EmbeddingResult bare = embed_level_set(sphere, camera, stroke, level_only);
-  EXPECT_GT(largest_turn(bare.strokes[0].position), largest_turn(p));
+  EXPECT_GT(test::largest_turn(bare.strokes[0].position), test::largest_turn(p));
 }
 
 TEST(LevelSetTool, RefinementInsertsPointsOnSteepParts) {
@@ -269,7 +259,7 @@ TEST(CrossLevelTools, HairAndFeatherEndOnTheirLevels) {
       const std::vector<Vec3>& p = result.strokes[0].position;
       EXPECT_LE(std::abs(sphere.value(p.front()) - 0.0), 1e-3);
       EXPECT_LE(std::abs(sphere.value(p.back()) - 0.3), 1e-3);
-      EXPECT_LT(largest_turn(p), 30.0 * kPi / 180.0);
+      EXPECT_LT(test::largest_turn(p), 30.0 * kPi / 180.0);
     }
     // Without pinning, the soft end constraint (w_level = 1) keeps the ends near the levels.
     tool.pin_reached_ends = false;
