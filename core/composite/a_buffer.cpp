@@ -67,6 +67,22 @@ uint32_t sortable_bits(float value) {
   return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
 }
 
+// The over operator front to back, one deep sample at a time, with the Depth pass of
+// mixed_order_composite (the depth at which the alpha reaches kMixedOrderVisibleAlpha).
+struct FrontToBack {
+  Vec3f rgb{0.0f};
+  float transmittance = 1.0f;
+  float depth = kEmptyDepth;
+  void add(const DeepSample& s) {
+    rgb += transmittance * s.color;
+    const float before = transmittance;
+    transmittance *= 1.0f - s.alpha;
+    if (before > 1.0f - kMixedOrderVisibleAlpha && transmittance <= 1.0f - kMixedOrderVisibleAlpha)
+      depth = s.depth;
+  }
+  Vec4f color() const { return Vec4f(rgb, 1.0f - transmittance); }
+};
+
 float offset_depth(float depth, int32_t stroke_number, double offset_per_stroke) {
   return float(double(depth) - offset_per_stroke * double(stroke_number));
 }
@@ -86,24 +102,17 @@ MixedOrderPixel depth_offset_composite(const MixedOrderFragment* fragments, size
     keys.push_back(uint64_t(sortable_bits(key)) << 32 | uint64_t(i));
   }
   std::sort(keys.begin(), keys.end());
-  Vec3f rgb(0.0f);
-  float transmittance = 1.0f;
-  MixedOrderPixel pixel;
-  pixel.depth = kEmptyDepth;
-  constexpr float kVisibleTransmittance = 1.0f - kMixedOrderVisibleAlpha;
+  FrontToBack composite;
   for (const uint64_t key : keys) {
     const MixedOrderFragment& f = fragments[key & 0xffffffffu];
-    if (samples) samples->push_back({f.color, f.alpha, f.depth});
-    rgb += transmittance * f.color;
-    const float before = transmittance;
-    transmittance *= 1.0f - f.alpha;
-    if (before > kVisibleTransmittance && transmittance <= kVisibleTransmittance)
-      pixel.depth = f.depth;
-    if (transmittance < kOpaqueTransmittance) break;
+    const DeepSample sample{f.color, f.alpha, f.depth};
+    if (samples) samples->push_back(sample);
+    composite.add(sample);
+    if (composite.transmittance < kOpaqueTransmittance) break;
   }
-  pixel.color = Vec4f(rgb + transmittance * Vec3f(background), (1.0f - transmittance) +
-                                                                    transmittance * background.w);
-  return pixel;
+  const float t = composite.transmittance;
+  return {Vec4f(composite.rgb + t * Vec3f(background), (1.0f - t) + t * background.w),
+          composite.depth};
 }
 
 MixedOrderPixel composite_pixel(const MixedOrderFragment* fragments, size_t count,
@@ -149,22 +158,6 @@ MixedOrderPixel composite_pixel_in_passes(const MixedOrderFragment* fragments,
   sum.color += (1.0f - sum.color.w) * background;
   return sum;
 }
-
-// The over operator front to back, one deep sample at a time, with the Depth pass of
-// mixed_order_composite (the depth at which the alpha reaches kMixedOrderVisibleAlpha).
-struct FrontToBack {
-  Vec3f rgb{0.0f};
-  float transmittance = 1.0f;
-  float depth = kEmptyDepth;
-  void add(const DeepSample& s) {
-    rgb += transmittance * s.color;
-    const float before = transmittance;
-    transmittance *= 1.0f - s.alpha;
-    if (before > 1.0f - kMixedOrderVisibleAlpha && transmittance <= 1.0f - kMixedOrderVisibleAlpha)
-      depth = s.depth;
-  }
-  Vec4f color() const { return Vec4f(rgb, 1.0f - transmittance); }
-};
 
 // One pixel (`pixel` is a 1 x 1 rect) whose fragments exceed the budget even alone: for each
 // opacity pass, its splats sorted by compositing depth (the depth, or the offset depth for
