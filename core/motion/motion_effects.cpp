@@ -72,6 +72,13 @@ std::pair<double, double> effect_time_range(const MotionEffect& e) {
   return {-inf, inf};
 }
 
+unsigned effect_trace_fields(const MotionEffect& e) {
+  unsigned fields = e.time_shift != 0.0 ? kTraceMotion | kTraceCenter : 0u;
+  if (e.kind == MotionEffectKind::SpeedLines) fields |= kTraceReference | kTraceCenter;
+  if (e.kind == MotionEffectKind::Stroboscopic) fields |= kTraceMotion;
+  return fields;
+}
+
 double blur_weight(const MotionEffect& e, double time) {
   if (!(time >= e.time_begin && time <= e.time_end) || e.weights.size() < 2) return 0.0;
   const double x = (time - e.time_begin) / (e.time_end - e.time_begin) * double(e.weights.size() - 1);
@@ -173,9 +180,9 @@ void run_motion_effect(const MotionEffect& e, const TimeAggregateObject& tao,
     run_speed_lines(e, tao, shader, fragments, view_direction, out);
     return;
   }
+  TraceFragment shifted;
   for (const TraceFragment& original : fragments) {
     if (!original.visible && !e.include_occluded) continue;
-    TraceFragment shifted;
     if (e.time_shift != 0.0) shifted = time_shifted(original, e.time_shift);
     const TraceFragment& f = e.time_shift != 0.0 ? shifted : original;
     switch (e.kind) {

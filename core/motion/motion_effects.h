@@ -87,6 +87,12 @@ void run_motion_effect(const MotionEffect& effect, const TimeAggregateObject& ta
 // (-inf, inf) when it shifts time (Algorithm 6 can move any fragment onto the instant).
 std::pair<double, double> effect_time_range(const MotionEffect& effect);
 
+// The optional trace point properties (TraceField bits) run_motion_effect reads for `effect`,
+// beyond times, depths, positions, normals and uvs: time shift reads the motion at the end
+// points and the center, speed lines the reference positions and the center, stroboscopic
+// images the motion.
+unsigned effect_trace_fields(const MotionEffect& effect);
+
 // The weight curve of a motion blur effect at `time` (0 outside its range).
 double blur_weight(const MotionEffect& effect, double time);
 // Integral of the weight curve over [a, b] (exact for the piecewise-linear curve).

@@ -31,7 +31,13 @@ struct RayWorkspace {
   std::vector<TaoHit> hits;
   std::vector<std::vector<TraceSegment>> segments;  // per object
   std::vector<FragmentTimes> times;
+  // Per entry of `times`: bit 0 set when an active effect reads it if it is visible, bit 1
+  // when one reads it even hidden (include_occluded).
+  std::vector<uint8_t> readers;
+  // The ray's fragments are fragments[0, fragment_count); the vector only grows, so that its
+  // elements are not constructed again for every ray.
   std::vector<TraceFragment> fragments;
+  size_t fragment_count = 0;
   std::vector<CoverageFragment> emitted;
   std::vector<std::pair<int, int>> intervals;  // per object, this pixel's
   std::vector<uint8_t> active;                 // per effect (flat), this pixel's
@@ -72,6 +78,14 @@ MotionRenderer::MotionRenderer(const Camera& camera, std::vector<MotionObject> o
       needed_begin_ = std::min(needed_begin_, begin);
       needed_end_ = std::max(needed_end_, end);
     }
+  for (const MotionObject& o : objects_) {
+    unsigned fields = 0;
+    for (const MotionEffect& e : o.effects) {
+      effect_ranges_.push_back(effect_time_range(e));
+      fields |= effect_trace_fields(e);
+    }
+    object_fields_.push_back(fields);
+  }
   for (const MotionObject& o : objects_) {
     bool occluded = false;
     for (const MotionEffect& e : o.effects) occluded |= e.include_occluded;
@@ -259,22 +273,14 @@ struct NeededTimes {
   const std::vector<std::pair<int, int>>& intervals;
   const std::vector<bool>& include_occluded;  // per object: some effect reads hidden fragments
   // Null: every fragment of the needed cells is kept (hidden ones without surface properties
-  // unless their object reads them). Else, one byte per effect of every object in order: only
-  // the fragments that an active effect can read are kept, evaluated.
+  // unless their object reads them), with every field. Else, one byte per effect of every
+  // object in order: only the fragments that an active effect can read are kept, evaluated,
+  // with the fields their object's effects read.
   const uint8_t* active = nullptr;
   const std::vector<std::vector<uint8_t>>* effect_triangles = nullptr;  // per effect, or empty
+  const std::vector<std::pair<double, double>>* effect_ranges = nullptr;  // effect_time_range
+  const std::vector<unsigned>* object_fields = nullptr;  // per object: TraceField bits read
 };
-
-// Whether effect `e` (with triangle filter `triangles`, empty = all) can read fragment `f` of
-// triangle `triangle`: every effect reads only fragments that overlap its time range
-// (effect_time_range), speed lines only those on triangles near their seeds.
-bool effect_reads(const MotionEffect& e, const std::vector<uint8_t>& triangles,
-                  const FragmentTimes& f, int triangle) {
-  if (!(e.include_occluded || f.visible)) return false;
-  const auto [begin, end] = effect_time_range(e);
-  if (f.time1 < begin || f.time0 > end) return false;
-  return triangles.empty() || triangles[size_t(triangle)] != 0;
-}
 
 void collect_fragments(const Camera& camera, const std::vector<MotionObject>& objects,
                        const std::vector<std::unique_ptr<TaoIntersector>>& intersectors,
@@ -282,7 +288,7 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
                        RayWorkspace& w, Vec3& direction) {
   Vec3 origin;
   camera_ray(camera, pixel, origin, direction);
-  w.fragments.clear();
+  w.fragment_count = 0;
   w.times.clear();
   w.segments.resize(objects.size());
   for (size_t k = 0; k < objects.size(); ++k) {
@@ -297,25 +303,54 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
     resample_trace_times(w.segments[k], time_step, int(k), w.times, needed.begin, needed.end);
   }
   if (w.times.empty()) return;
-  mark_visible_times(w.times, time_step);
-  // Surface properties only where an effect will read them.
-  size_t first_effect = 0;  // flat index of the current object's first effect
-  int object = 0;
-  for (const FragmentTimes& t : w.times) {
-    for (; object < t.object; ++object) first_effect += objects[size_t(object)].effects.size();
+  // Which fragments an active effect reads (every effect reads only fragments that overlap its
+  // time range, speed lines only those on triangles near their seeds); visibility is needed for
+  // those only, though every fragment may hide one.
+  if (needed.active) {
+    w.readers.assign(w.times.size(), 0);
+    size_t first_effect = 0;  // flat index of the current object's first effect
+    int object = 0;
+    for (size_t i = 0; i < w.times.size(); ++i) {
+      const FragmentTimes& t = w.times[i];
+      for (; object < t.object; ++object) first_effect += objects[size_t(object)].effects.size();
+      const std::vector<MotionEffect>& effects = objects[size_t(t.object)].effects;
+      const int triangle = w.segments[size_t(t.object)][size_t(t.segment)].triangle;
+      uint8_t readers = 0;
+      for (size_t e = 0; e < effects.size(); ++e) {
+        const size_t flat = first_effect + e;
+        if (!needed.active[flat]) continue;
+        const auto [begin, end] = (*needed.effect_ranges)[flat];
+        if (t.time1 < begin || t.time0 > end) continue;
+        const std::vector<uint8_t>& triangles = (*needed.effect_triangles)[flat];
+        if (!triangles.empty() && triangles[size_t(triangle)] == 0) continue;
+        readers |= effects[e].include_occluded ? 3 : 1;
+      }
+      w.readers[i] = readers;
+    }
+    mark_visible_times(w.times, time_step, w.readers.data());
+  } else {
+    mark_visible_times(w.times, time_step);
+  }
+  // Surface properties only where an effect will read them. Consecutive fragments of a segment
+  // share their cut: the right end of one is the left end of the next, evaluated once.
+  const FragmentTimes* previous = nullptr;  // of the last fragment kept, if evaluated
+  TracePoint shared_left;
+  for (size_t i = 0; i < w.times.size(); ++i) {
+    const FragmentTimes& t = w.times[i];
+    if (needed.active && !((w.readers[i] & 2) || ((w.readers[i] & 1) && t.visible))) continue;
     const TimeAggregateObject& tao = *objects[size_t(t.object)].tao;
     const TraceSegment& segment = w.segments[size_t(t.object)][size_t(t.segment)];
     const bool evaluate = t.visible || needed.include_occluded[size_t(t.object)];
-    if (needed.active) {
-      const std::vector<MotionEffect>& effects = objects[size_t(t.object)].effects;
-      bool read = false;
-      for (size_t e = 0; e < effects.size() && !read; ++e)
-        read = needed.active[first_effect + e] &&
-               effect_reads(effects[e], (*needed.effect_triangles)[first_effect + e], t,
-                            segment.triangle);
-      if (!read) continue;
-    }
-    w.fragments.push_back(make_trace_fragment(tao, segment, t, origin, direction, evaluate));
+    const unsigned fields =
+        needed.object_fields ? (*needed.object_fields)[size_t(t.object)] : kAllTraceFields;
+    const bool share = evaluate && previous && previous->object == t.object &&
+                       previous->segment == t.segment && previous->time1 == t.time0 &&
+                       previous->time1 > previous->time0;
+    if (share) shared_left = w.fragments[w.fragment_count - 1].right;
+    if (w.fragment_count == w.fragments.size()) w.fragments.emplace_back();
+    make_trace_fragment(tao, segment, t, origin, direction, evaluate, fields,
+                        share ? &shared_left : nullptr, w.fragments[w.fragment_count++]);
+    previous = evaluate ? &t : nullptr;
   }
 }
 }  // namespace
@@ -327,6 +362,7 @@ std::vector<TraceFragment> MotionRenderer::trace_fragments(const Vec2& pixel) co
   Vec3 direction;
   collect_fragments(camera_, objects_, intersectors_, time_step_,
                     {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel, w, direction);
+  w.fragments.resize(w.fragment_count);
   return w.fragments;
 }
 
@@ -362,7 +398,7 @@ void pixel_needs(const std::vector<MotionObject>& objects,
 // Runs every object's effect stack on the ray's fragments (grouped by object, in object order);
 // `active` (one byte per effect of every object in order, or null for all) skips effects that
 // cannot emit here.
-void run_effects(const std::vector<MotionObject>& objects, const std::vector<TraceFragment>& fragments,
+void run_effects(const std::vector<MotionObject>& objects, FragmentSpan fragments,
                  const Vec3& direction, std::vector<CoverageFragment>& emitted,
                  const uint8_t* active = nullptr) {
   thread_local std::vector<size_t> first_effect;  // flat index of each object's first effect
@@ -373,8 +409,8 @@ void run_effects(const std::vector<MotionObject>& objects, const std::vector<Tra
       first_effect.push_back(flat);
       flat += o.effects.size();
     }
-  const TraceFragment* run = fragments.data();
-  const TraceFragment* const all_end = run + fragments.size();
+  const TraceFragment* run = fragments.begin();
+  const TraceFragment* const all_end = fragments.end();
   while (run != all_end) {
     const TraceFragment* run_end = run;
     while (run_end != all_end && run_end->object == run->object) ++run_end;
@@ -397,9 +433,11 @@ std::vector<CoverageFragment> MotionRenderer::coverage_fragments(const Vec2& pix
   pixel_needs(objects_, effect_masks_, grid_.window(), int(std::floor(pixel.x)),
               int(std::floor(pixel.y)), w, begin, end);
   collect_fragments(camera_, objects_, intersectors_, time_step_,
-                    {begin, end, w.intervals, include_occluded_, w.active.data(), &effect_triangles_},
+                    {begin, end, w.intervals, include_occluded_, w.active.data(), &effect_triangles_,
+                     &effect_ranges_, &object_fields_},
                     pixel, w, direction);
-  run_effects(objects_, w.fragments, direction, w.emitted, w.active.data());
+  run_effects(objects_, FragmentSpan(w.fragments.data(), w.fragments.data() + w.fragment_count),
+              direction, w.emitted, w.active.data());
   return w.emitted;
 }
 
@@ -419,10 +457,11 @@ CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
       Vec3 direction;
       collect_fragments(camera_, objects_, intersectors_, time_step_,
                         {begin, end, w.intervals, include_occluded_, w.active.data(),
-                         &effect_triangles_},
+                         &effect_triangles_, &effect_ranges_, &object_fields_},
                         pixel, w, direction);
       w.emitted.clear();
-      run_effects(objects_, w.fragments, direction, w.emitted, w.active.data());
+      run_effects(objects_, FragmentSpan(w.fragments.data(), w.fragments.data() + w.fragment_count),
+              direction, w.emitted, w.active.data());
       const CoveragePixel p = composite_coverage(w.emitted, kEmptyDepth);
       sum += Vec4(p.rgba);
       depth = std::min(depth, p.depth);

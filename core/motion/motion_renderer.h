@@ -91,6 +91,8 @@ class MotionRenderer {
   double needed_begin_ = 0.0, needed_end_ = 0.0;
   std::vector<std::pair<int, int>> needed_intervals_;
   std::vector<bool> include_occluded_;
+  std::vector<std::pair<double, double>> effect_ranges_;  // per effect (flat): effect_time_range
+  std::vector<unsigned> object_fields_;  // per object: the TraceField bits its effects read
   int rays_per_side_ = 1;
   std::vector<std::unique_ptr<TaoIntersector>> intersectors_;
   // Per effect of every object in order (built by prepare()): window-sized bytes, 1 where the

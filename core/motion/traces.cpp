@@ -3,17 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
+#include <stdexcept>
 
 namespace impasto {
 
 namespace {
-
-struct TveEntry {
-  uint64_t tve;  // interval * N_F + triangle
-  int hit;
-  bool operator<(const TveEntry& o) const { return tve != o.tve ? tve < o.tve : hit < o.hit; }
-};
 
 // The weights of triangle f's corners at `hit`, which lies on its boundary: the barycentric
 // (u, v) of a triangle hit, or 1 - s and s on the two corners of a patch hit's edge.
@@ -29,17 +25,58 @@ Vec3 hit_barycentric(const TimeAggregateObject& tao, const TaoHit& hit, int f) {
   return w;
 }
 
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[size_t(i)] != i) {
-    parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
-    i = parent[size_t(i)];
+int find_root(int* parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
   }
   return i;
 }
-void unite(std::vector<int>& parent, int a, int b) {
+void unite(int* parent, int a, int b) {
   a = find_root(parent, a), b = find_root(parent, b);
-  if (a != b) parent[size_t(std::max(a, b))] = std::min(a, b);
+  if (a != b) parent[std::max(a, b)] = std::min(a, b);
 }
+
+// Number of bits needed to write values 0 ... n - 1 (at least 1).
+int bit_width(uint64_t n) {
+  int bits = 1;
+  while (bits < 64 && (uint64_t(1) << bits) < n) ++bits;
+  return bits;
+}
+
+// Sorts `keys` ascending: insertion sort for the few keys of a typical ray, else least
+// significant digit radix sort on the `key_bits` low bits (8 bits a pass), which beats
+// comparison sorts on the hundreds of random keys of a finely sampled TAO.
+void sort_keys(std::vector<uint64_t>& keys, std::vector<uint64_t>& scratch, int key_bits) {
+  const size_t n = keys.size();
+  if (n <= 48) {
+    for (size_t i = 1; i < n; ++i) {
+      const uint64_t k = keys[i];
+      size_t j = i;
+      for (; j > 0 && keys[j - 1] > k; --j) keys[j] = keys[j - 1];
+      keys[j] = k;
+    }
+    return;
+  }
+  scratch.resize(n);
+  uint64_t* from = keys.data();
+  uint64_t* to = scratch.data();
+  for (int shift = 0; shift < key_bits; shift += 8) {
+    size_t count[257] = {0};
+    for (size_t i = 0; i < n; ++i) ++count[((from[i] >> shift) & 0xff) + 1];
+    if (count[((from[0] >> shift) & 0xff) + 1] == n) continue;  // one digit value: nothing to do
+    for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
+    for (size_t i = 0; i < n; ++i) to[count[(from[i] >> shift) & 0xff]++] = from[i];
+    std::swap(from, to);
+  }
+  if (from != keys.data()) std::copy(from, from + n, keys.data());
+}
+
+// Per-thread storage of build_trace_segments, reused from ray to ray.
+struct SegmentScratch {
+  std::vector<uint64_t> keys, sort_buffer;
+  std::vector<int> parent, label, kept;
+};
 
 }  // namespace
 
@@ -54,105 +91,119 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
                           std::vector<TraceSegment>& segments) {
   segments.clear();
   if (hits.empty()) return;
+  thread_local SegmentScratch scratch;
+  SegmentScratch& s = scratch;
   const uint64_t n_f = uint64_t(tao.triangle_count());
   const int last_interval = tao.sample_count() - 2;
-  thread_local std::vector<TveEntry> entries;
-  entries.clear();
+  // Each (TVE, hit) pair as one integer key, TVE = interval * N_F + triangle in the high bits
+  // and the hit's index in the low ones: sorting the keys sorts by TVE, and hits are sorted by
+  // distance, so each TVE's hits stay in ray order.
+  const int hit_bits = bit_width(uint64_t(hits.size()));
+  const int key_bits = hit_bits + bit_width(uint64_t(tao.sample_count() - 1) * n_f);
+  if (key_bits > 64)  // would need more than 2^64 bytes of TAO and hits
+    throw std::length_error("build_trace_segments: too many TVEs and hits for 64-bit keys");
+  const uint64_t hit_mask = (uint64_t(1) << hit_bits) - 1;
+  s.keys.clear();
+  const auto& edge_start = tao.edge_triangle_start();
+  const auto& edge_triangles = tao.edge_triangles();
   for (size_t h = 0; h < hits.size(); ++h) {
     const TaoHit& hit = hits[h];
     if (!hit.on_patch) {
       // The triangle at sample i closes TVE i-1 and opens TVE i.
-      if (hit.step - 1 >= 0)
-        entries.push_back({uint64_t(hit.step - 1) * n_f + uint64_t(hit.primitive), int(h)});
-      if (hit.step <= last_interval)
-        entries.push_back({uint64_t(hit.step) * n_f + uint64_t(hit.primitive), int(h)});
+      const uint64_t tve = uint64_t(hit.step) * n_f + uint64_t(hit.primitive);
+      if (hit.step - 1 >= 0) s.keys.push_back(((tve - n_f) << hit_bits) | h);
+      if (hit.step <= last_interval) s.keys.push_back((tve << hit_bits) | h);
     } else {
-      const int begin = tao.edge_triangle_start()[size_t(hit.primitive)];
-      const int end = tao.edge_triangle_start()[size_t(hit.primitive) + 1];
+      const int begin = edge_start[size_t(hit.primitive)];
+      const int end = edge_start[size_t(hit.primitive) + 1];
       for (int k = begin; k < end; ++k)
-        entries.push_back(
-            {uint64_t(hit.step) * n_f + uint64_t(tao.edge_triangles()[size_t(k)]), int(h)});
+        s.keys.push_back(
+            ((uint64_t(hit.step) * n_f + uint64_t(edge_triangles[size_t(k)])) << hit_bits) | h);
     }
   }
-  // Hits are sorted by distance, so sorting by (TVE, hit index) keeps each TVE's hits in ray
-  // order.
-  std::sort(entries.begin(), entries.end());
+  sort_keys(s.keys, s.sort_buffer, key_bits);
+  const std::vector<uint64_t>& keys = s.keys;
+  const auto hit_of = [&](size_t k) { return int(keys[k] & hit_mask); };
 
-  thread_local std::vector<int> parent;
-  parent.resize(hits.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  s.parent.resize(hits.size());
+  int* const parent = s.parent.data();
+  std::iota(s.parent.begin(), s.parent.end(), 0);
   const double time_tolerance = 1e-9 * (tao.time_end() - tao.time_begin());
-  thread_local std::vector<size_t> kept;
-  for (size_t first = 0; first < entries.size();) {
-    size_t last = first;
-    while (last < entries.size() && entries[last].tve == entries[first].tve) ++last;
+  // Distances of coincident points differ by rounding only.
+  const auto same_distance = [&](const TaoHit& a, const TaoHit& b) {
+    return std::abs(a.distance - b.distance) <= 1e-9 * std::max(1.0, std::abs(b.distance));
+  };
+  std::vector<int>& kept = s.kept;  // indices into keys
+  for (size_t first = 0; first < keys.size();) {
+    const uint64_t tve = keys[first] >> hit_bits;
+    size_t last = first + 1;
+    while (last < keys.size() && (keys[last] >> hit_bits) == tve) ++last;
     // Duplicates: one boundary point reported by several primitives of this TVE (shared edges,
-    // or an edge at a sample time, seen by its patches and its triangles). Distances of
-    // coincident points differ by rounding only, so ties are compared with every kept hit of
-    // (nearly) the same distance, not just the last one.
-    const auto same_distance = [&](const TaoHit& a, const TaoHit& b) {
-      return std::abs(a.distance - b.distance) <= 1e-9 * std::max(1.0, std::abs(b.distance));
-    };
+    // or an edge at a sample time, seen by its patches and its triangles). Ties are compared
+    // with every kept hit of (nearly) the same distance, not just the last one.
     kept.clear();
     for (size_t k = first; k < last; ++k) {
-      const TaoHit& b = hits[size_t(entries[k].hit)];
+      const TaoHit& b = hits[size_t(hit_of(k))];
       bool duplicate = false;
       for (size_t j = kept.size(); j-- > 0;) {
-        const TaoHit& a = hits[size_t(entries[kept[j]].hit)];
+        const TaoHit& a = hits[size_t(hit_of(size_t(kept[j])))];
         if (!same_distance(a, b)) break;
         if (std::abs(a.time - b.time) <= time_tolerance) {
-          unite(parent, entries[kept[j]].hit, entries[k].hit);
+          unite(parent, hit_of(size_t(kept[j])), hit_of(k));
           duplicate = true;
           break;
         }
       }
-      if (!duplicate) kept.push_back(k);
+      if (!duplicate) kept.push_back(int(k));
     }
     // Hits at the same distance (a surface moving within its own plane, seen face on) are
-    // ordered by time: the trace runs through them in time order.
+    // ordered by time: the trace runs through them in time order (stable insertion sort of
+    // each run of equal distances).
     for (size_t run = 0; run < kept.size();) {
       size_t end = run + 1;
-      while (end < kept.size() && same_distance(hits[size_t(entries[kept[end - 1]].hit)],
-                                                hits[size_t(entries[kept[end]].hit)]))
+      while (end < kept.size() && same_distance(hits[size_t(hit_of(size_t(kept[end - 1])))],
+                                                hits[size_t(hit_of(size_t(kept[end])))]))
         ++end;
-      std::sort(kept.begin() + long(run), kept.begin() + long(end), [&](size_t x, size_t y) {
-        return hits[size_t(entries[x].hit)].time < hits[size_t(entries[y].hit)].time;
-      });
+      for (size_t i = run + 1; i < end; ++i) {
+        const int k = kept[i];
+        const double time = hits[size_t(hit_of(size_t(k)))].time;
+        size_t j = i;
+        for (; j > run && hits[size_t(hit_of(size_t(kept[j - 1])))].time > time; --j)
+          kept[j] = kept[j - 1];
+        kept[j] = k;
+      }
       run = end;
     }
     if (kept.size() % 2 == 0) {
-      const int interval = int(entries[first].tve / n_f);
-      const int triangle = int(entries[first].tve % n_f);
+      const int interval = int(tve / n_f);
+      const int triangle = int(tve % n_f);
       for (size_t k = 0; k + 1 < kept.size(); k += 2) {
-        const TveEntry& e0 = entries[kept[k]];
-        const TveEntry& e1 = entries[kept[k + 1]];
-        const TaoHit& h0 = hits[size_t(e0.hit)];
-        const TaoHit& h1 = hits[size_t(e1.hit)];
-        TraceSegment s;
-        s.triangle = triangle;
-        s.interval = interval;
+        const int hit0 = hit_of(size_t(kept[k])), hit1 = hit_of(size_t(kept[k + 1]));
+        const TaoHit& h0 = hits[size_t(hit0)];
+        const TaoHit& h1 = hits[size_t(hit1)];
+        TraceSegment& seg = segments.emplace_back();
+        seg.triangle = triangle;
+        seg.interval = interval;
         const bool swap = h1.time < h0.time;
         const TaoHit& a = swap ? h1 : h0;
         const TaoHit& b = swap ? h0 : h1;
-        s.time0 = a.time, s.time1 = b.time;
-        s.depth0 = a.distance, s.depth1 = b.distance;
-        s.barycentric0 = hit_barycentric(tao, a, triangle);
-        s.barycentric1 = hit_barycentric(tao, b, triangle);
-        s.component = e0.hit;  // replaced by the component number below
-        unite(parent, e0.hit, e1.hit);
-        segments.push_back(s);
+        seg.time0 = a.time, seg.time1 = b.time;
+        seg.depth0 = a.distance, seg.depth1 = b.distance;
+        seg.barycentric0 = hit_barycentric(tao, a, triangle);
+        seg.barycentric1 = hit_barycentric(tao, b, triangle);
+        seg.component = hit0;  // replaced by the component number below
+        unite(parent, hit0, hit1);
       }
     }
     first = last;
   }
-  // Number the components 0, 1, ... in order of their first hit along the ray.
-  thread_local std::vector<int> label;
-  label.assign(hits.size(), -1);
+  // Number the components 0, 1, ... in the order of the segments.
+  s.label.assign(hits.size(), -1);
   int components = 0;
-  for (TraceSegment& s : segments) {
-    const int root = find_root(parent, s.component);
-    if (label[size_t(root)] < 0) label[size_t(root)] = components++;
-    s.component = label[size_t(root)];
+  for (TraceSegment& seg : segments) {
+    const int root = find_root(parent, seg.component);
+    if (s.label[size_t(root)] < 0) s.label[size_t(root)] = components++;
+    seg.component = s.label[size_t(root)];
   }
 }
 
@@ -173,7 +224,7 @@ TracePoint interpolate(const TraceFragment& f, double time) {
 }
 
 TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& s, double time,
-                            const Vec3& origin, const Vec3& direction) {
+                            const Vec3& origin, const Vec3& direction, unsigned fields) {
   const double span = s.time1 - s.time0;
   const double x = span > 0.0 ? std::clamp((time - s.time0) / span, 0.0, 1.0) : 0.5;
   const Vec3 w = s.barycentric0 + x * (s.barycentric1 - s.barycentric0);
@@ -188,11 +239,16 @@ TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& 
   for (int c = 0; c < 3; ++c) {
     const Vec3 n0(tao.normal(s.interval, t[c])), n1(tao.normal(s.interval + 1, t[c]));
     n += w[c] * (n0 + r * (n1 - n0));
-    p.uv += w[c] * tao.uv(t[c]);
-    const Vec3 m0 = tao.motion_vector(s.interval, t[c]), m1 = tao.motion_vector(s.interval + 1, t[c]);
-    p.motion += w[c] * (m0 + r * (m1 - m0));
-    p.reference += w[c] * tao.reference_position(t[c]);
   }
+  if (tao.has_uvs())
+    for (int c = 0; c < 3; ++c) p.uv += w[c] * tao.uv(t[c]);
+  if (fields & kTraceMotion)
+    for (int c = 0; c < 3; ++c) {
+      const Vec3 m0 = tao.motion_vector(s.interval, t[c]), m1 = tao.motion_vector(s.interval + 1, t[c]);
+      p.motion += w[c] * (m0 + r * (m1 - m0));
+    }
+  if (fields & kTraceReference)
+    for (int c = 0; c < 3; ++c) p.reference += w[c] * tao.reference_position(t[c]);
   const double length = glm::length(n);
   p.normal = length > 0.0 ? n / length : Vec3(0.0, 0.0, 1.0);
   return p;
@@ -264,6 +320,13 @@ TraceFragment make_trace_fragment(const TimeAggregateObject& tao, const TraceSeg
                                   const FragmentTimes& times, const Vec3& origin,
                                   const Vec3& direction, bool evaluate) {
   TraceFragment f;
+  make_trace_fragment(tao, segment, times, origin, direction, evaluate, kAllTraceFields, nullptr, f);
+  return f;
+}
+
+void make_trace_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
+                         const FragmentTimes& times, const Vec3& origin, const Vec3& direction,
+                         bool evaluate, unsigned fields, const TracePoint* left, TraceFragment& f) {
   f.object = times.object;
   f.component = segment.component;
   f.triangle = segment.triangle;
@@ -273,13 +336,17 @@ TraceFragment make_trace_fragment(const TimeAggregateObject& tao, const TraceSeg
     f.left = time_and_depth(times.time0, times.depth0);
     f.right = time_and_depth(times.time1, times.depth1);
     f.center = time_and_depth(times.center_time, times.center_depth);
-    return f;
+    return;
   }
-  f.left = evaluate_segment(tao, segment, times.time0, origin, direction);
-  f.right = times.time1 == times.time0 ? f.left
-                                       : evaluate_segment(tao, segment, times.time1, origin, direction);
-  f.center = times.time1 == times.time0 ? f.left : interpolate(f, times.center_time);
-  return f;
+  f.left = left ? *left : evaluate_segment(tao, segment, times.time0, origin, direction, fields);
+  if (times.time1 == times.time0) {
+    f.right = f.left;
+    f.center = f.left;
+    return;
+  }
+  f.right = evaluate_segment(tao, segment, times.time1, origin, direction, fields);
+  f.center = fields & kTraceCenter ? interpolate(f, times.center_time)
+                                   : time_and_depth(times.center_time, times.center_depth);
 }
 
 void resample_trace_segments(const TimeAggregateObject& tao,
@@ -295,43 +362,98 @@ void resample_trace_segments(const TimeAggregateObject& tao,
         make_trace_fragment(tao, segments[size_t(t.segment)], t, origin, direction, evaluate));
 }
 
-void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step) {
-  thread_local std::vector<std::pair<double, int>> order;
-  order.clear();
-  for (size_t i = 0; i < fragments.size(); ++i) {
+namespace {
+// Whether fragment f (its center time t and the depth `nearer` just in front of its center)
+// is hidden by fragment g: g covers t at a depth smaller than `nearer`.
+bool occludes(const FragmentTimes& g, double t, double nearer) {
+  if (t < g.time0 || t > g.time1) return false;
+  const double span = g.time1 - g.time0;
+  const double x = span > 0.0 ? (t - g.time0) / span : 0.5;
+  return g.depth0 + x * (g.depth1 - g.depth0) < nearer;
+}
+double nearer_than_center(const FragmentTimes& f) {
+  return f.center_depth - 1e-9 * std::max(1.0, f.center_depth);
+}
+}  // namespace
+
+void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step,
+                        const uint8_t* candidates) {
+  const size_t n = fragments.size();
+  if (n == 0) return;
+  // Group the fragments by time cell: a counting sort on the cell numbers when they span a
+  // range comparable to the fragment count (always, unless an effect reads all of time at a
+  // fine step), else a comparison sort.
+  thread_local std::vector<double> cell;
+  thread_local std::vector<int> order, group_start;
+  cell.resize(n);
+  order.resize(n);
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  for (size_t i = 0; i < n; ++i) {
     fragments[i].visible = true;
-    order.emplace_back(std::floor(fragments[i].center_time / time_step), int(i));
+    cell[i] = std::floor(fragments[i].center_time / time_step);
+    lowest = std::min(lowest, cell[i]);
+    highest = std::max(highest, cell[i]);
   }
-  std::sort(order.begin(), order.end());
-  // Within a cell, candidates for occluding a fragment in order of their nearest depth: the
-  // search stops at the first that lies entirely behind it (up to rounding of the
-  // interpolated depth, far below the 1e-9 tolerance).
+  group_start.clear();
+  if (highest - lowest <= double(4 * n + 64)) {
+    const size_t cells = size_t(highest - lowest) + 1;
+    group_start.assign(cells + 1, 0);
+    for (size_t i = 0; i < n; ++i) ++group_start[size_t(cell[i] - lowest) + 1];
+    for (size_t c = 0; c < cells; ++c) group_start[c + 1] += group_start[c];
+    thread_local std::vector<int> next;
+    next.assign(group_start.begin(), group_start.end() - 1);
+    for (size_t i = 0; i < n; ++i) order[size_t(next[size_t(cell[i] - lowest)]++)] = int(i);
+  } else {
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return cell[size_t(a)] != cell[size_t(b)] ? cell[size_t(a)] < cell[size_t(b)] : a < b;
+    });
+    for (size_t k = 0; k < n; ++k)
+      if (k == 0 || cell[size_t(order[k])] != cell[size_t(order[k - 1])]) group_start.push_back(int(k));
+    group_start.push_back(int(n));
+  }
+  // A fragment is hidden when some other fragment of its cell covers its center time at a
+  // smaller depth. Small cells compare every pair; large ones (a surface folded many times
+  // along the ray) look at candidates in order of their nearest depth and stop at the first
+  // that lies entirely behind (up to rounding of the interpolated depth, far below the 1e-9
+  // tolerance): both give the same answer.
   thread_local std::vector<std::pair<double, int>> nearest_first;
-  for (size_t first = 0; first < order.size();) {
-    size_t last = first;
-    while (last < order.size() && order[last].first == order[first].first) ++last;
+  for (size_t c = 0; c + 1 < group_start.size(); ++c) {
+    const int* const first = order.data() + group_start[c];
+    const int* const last = order.data() + group_start[c + 1];
+    const size_t count = size_t(last - first);
+    if (count < 2) continue;
+    if (count <= 24) {
+      for (const int* a = first; a != last; ++a) {
+        if (candidates && !candidates[*a]) continue;
+        FragmentTimes& f = fragments[size_t(*a)];
+        const double t = f.center_time, nearer = nearer_than_center(f);
+        for (const int* b = first; b != last; ++b)
+          if (b != a && occludes(fragments[size_t(*b)], t, nearer)) {
+            f.visible = false;
+            break;
+          }
+      }
+      continue;
+    }
     nearest_first.clear();
-    for (size_t b = first; b < last; ++b) {
-      const FragmentTimes& g = fragments[size_t(order[b].second)];
-      nearest_first.emplace_back(std::min(g.depth0, g.depth1), order[b].second);
+    for (const int* b = first; b != last; ++b) {
+      const FragmentTimes& g = fragments[size_t(*b)];
+      nearest_first.emplace_back(std::min(g.depth0, g.depth1), *b);
     }
     std::sort(nearest_first.begin(), nearest_first.end());
-    for (size_t a = first; a < last; ++a) {
-      FragmentTimes& f = fragments[size_t(order[a].second)];
-      const double t = f.center_time;
-      const double nearer = f.center_depth - 1e-9 * std::max(1.0, f.center_depth);
+    for (const int* a = first; a != last; ++a) {
+      if (candidates && !candidates[*a]) continue;
+      FragmentTimes& f = fragments[size_t(*a)];
+      const double t = f.center_time, nearer = nearer_than_center(f);
       for (const auto& [nearest, index] : nearest_first) {
-        if (nearest - 1e-12 * std::max(1.0, std::abs(nearest)) >= nearer || !f.visible) break;
-        if (index == order[a].second) continue;
-        const FragmentTimes& g = fragments[size_t(index)];
-        if (t < g.time0 || t > g.time1) continue;
-        const double span = g.time1 - g.time0;
-        const double x = span > 0.0 ? (t - g.time0) / span : 0.5;
-        const double depth = g.depth0 + x * (g.depth1 - g.depth0);
-        if (depth < nearer) f.visible = false;
+        if (nearest - 1e-12 * std::max(1.0, std::abs(nearest)) >= nearer) break;
+        if (index != *a && occludes(fragments[size_t(index)], t, nearer)) {
+          f.visible = false;
+          break;
+        }
       }
     }
-    first = last;
   }
 }
 

@@ -6,6 +6,7 @@
 #include "motion/tao_intersector.h"
 #include "motion/time_aggregate_object.h"
 
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -92,8 +93,22 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
                           double needed_begin = -std::numeric_limits<double>::infinity(),
                           double needed_end = std::numeric_limits<double>::infinity());
 
-// Sets `visible` as mark_visible_fragments does.
-void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step);
+// Sets `visible` as mark_visible_fragments does. `candidates`, if given, holds one byte per
+// fragment: only those with a nonzero byte get their visibility computed (the others, which no
+// effect will read, stay visible = true); every fragment may still hide a candidate.
+void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step,
+                        const uint8_t* candidates = nullptr);
+
+// The surface properties a reader of trace points may skip: time, depth, position, normal and
+// uv are always computed; the others only when asked for (an effect program that reads none
+// of them needs only the cheap part of each point). Computed fields are the same, bit for bit,
+// whatever else is asked for.
+enum TraceField : unsigned {
+  kTraceMotion = 1,     // TracePoint::motion (else zero)
+  kTraceReference = 2,  // TracePoint::reference (else zero)
+  kTraceCenter = 4,     // TraceFragment::center (else only its time and depth are set)
+  kAllTraceFields = 7,
+};
 
 // The full fragment of `times` (whose segment is `segment`): the end points' surface
 // properties from evaluate_segment, the center interpolated, as resample_trace_segments with
@@ -101,14 +116,23 @@ void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step)
 TraceFragment make_trace_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
                                   const FragmentTimes& times, const Vec3& origin,
                                   const Vec3& direction, bool evaluate = true);
+// The same, written to `fragment`, with only `fields` (TraceField bits) of its points computed.
+// `left`, if not null, is evaluate_segment(segment, times.time0, fields) already computed (the
+// right end of the previous fragment of the same segment), copied instead of evaluated again.
+void make_trace_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
+                         const FragmentTimes& times, const Vec3& origin, const Vec3& direction,
+                         bool evaluate, unsigned fields, const TracePoint* left,
+                         TraceFragment& fragment);
 
 // Linear interpolation of a fragment's end points at `time` (clamped to the fragment); the
 // normal is renormalised. The thesis's INTERPOLATE.
 TracePoint interpolate(const TraceFragment& fragment, double time);
 
-// The trace point of `segment` at `time` in [time0, time1], for the ray origin + depth * direction.
+// The trace point of `segment` at `time` in [time0, time1], for the ray origin + depth * direction;
+// `fields` (TraceField bits) says which optional properties to compute.
 TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& segment,
-                            double time, const Vec3& origin, const Vec3& direction);
+                            double time, const Vec3& origin, const Vec3& direction,
+                            unsigned fields = kAllTraceFields);
 
 // §5.3.4: cuts every segment at the multiples of `time_step` (> 0) and appends one fragment
 // per piece to `fragments`, tagged with `object`. A segment of zero duration gives one fragment.
