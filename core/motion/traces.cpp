@@ -133,11 +133,42 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
   const auto same_distance = [&](const TaoHit& a, const TaoHit& b) {
     return std::abs(a.distance - b.distance) <= 1e-9 * std::max(1.0, std::abs(b.distance));
   };
+  // One segment from a consecutive entry / exit pair of a TVE, hits ordered in time.
+  const auto add_segment = [&](uint64_t tve, int hit0, int hit1) {
+    const int interval = int(tve / n_f);
+    const int triangle = int(tve % n_f);
+    const TaoHit& h0 = hits[size_t(hit0)];
+    const TaoHit& h1 = hits[size_t(hit1)];
+    TraceSegment seg;
+    seg.triangle = triangle;
+    seg.interval = interval;
+    const bool swap = h1.time < h0.time;
+    const TaoHit& a = swap ? h1 : h0;
+    const TaoHit& b = swap ? h0 : h1;
+    seg.time0 = a.time, seg.time1 = b.time;
+    seg.depth0 = a.distance, seg.depth1 = b.distance;
+    seg.barycentric0 = hit_barycentric(tao, a, triangle);
+    seg.barycentric1 = hit_barycentric(tao, b, triangle);
+    seg.component = hit0;  // replaced by the component number below
+    unite(parent, hit0, hit1);
+    segments.push_back(seg);
+  };
   std::vector<int>& kept = s.kept;  // indices into keys
   for (size_t first = 0; first < keys.size();) {
     const uint64_t tve = keys[first] >> hit_bits;
     size_t last = first + 1;
     while (last < keys.size() && (keys[last] >> hit_bits) == tve) ++last;
+    if (last == first + 1) {  // a lone hit: no segment
+      first = last;
+      continue;
+    }
+    // The usual TVE: one entry and one exit at distinct distances.
+    if (last == first + 2 &&
+        !same_distance(hits[size_t(hit_of(first))], hits[size_t(hit_of(first + 1))])) {
+      add_segment(tve, hit_of(first), hit_of(first + 1));
+      first = last;
+      continue;
+    }
     // Duplicates: one boundary point reported by several primitives of this TVE (shared edges,
     // or an edge at a sample time, seen by its patches and its triangles). Ties are compared
     // with every kept hit of (nearly) the same distance, not just the last one.
@@ -174,27 +205,9 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
       }
       run = end;
     }
-    if (kept.size() % 2 == 0) {
-      const int interval = int(tve / n_f);
-      const int triangle = int(tve % n_f);
-      for (size_t k = 0; k + 1 < kept.size(); k += 2) {
-        const int hit0 = hit_of(size_t(kept[k])), hit1 = hit_of(size_t(kept[k + 1]));
-        const TaoHit& h0 = hits[size_t(hit0)];
-        const TaoHit& h1 = hits[size_t(hit1)];
-        TraceSegment& seg = segments.emplace_back();
-        seg.triangle = triangle;
-        seg.interval = interval;
-        const bool swap = h1.time < h0.time;
-        const TaoHit& a = swap ? h1 : h0;
-        const TaoHit& b = swap ? h0 : h1;
-        seg.time0 = a.time, seg.time1 = b.time;
-        seg.depth0 = a.distance, seg.depth1 = b.distance;
-        seg.barycentric0 = hit_barycentric(tao, a, triangle);
-        seg.barycentric1 = hit_barycentric(tao, b, triangle);
-        seg.component = hit0;  // replaced by the component number below
-        unite(parent, hit0, hit1);
-      }
-    }
+    if (kept.size() % 2 == 0)
+      for (size_t k = 0; k + 1 < kept.size(); k += 2)
+        add_segment(tve, hit_of(size_t(kept[k])), hit_of(size_t(kept[k + 1])));
     first = last;
   }
   // Number the components 0, 1, ... in the order of the segments.
