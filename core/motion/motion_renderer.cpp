@@ -34,6 +34,8 @@ struct RayWorkspace {
   // Per entry of `times`: bit 0 set when an active effect reads it if it is visible, bit 1
   // when one reads it even hidden (include_occluded).
   std::vector<uint8_t> readers;
+  std::vector<uint8_t> cell_keep;  // the time cells some active effect reads (read_cells)
+  TimeCellSet cells;
   // The ray's fragments are fragments[0, fragment_count); the vector only grows, so that its
   // elements are not constructed again for every ray.
   std::vector<TraceFragment> fragments;
@@ -282,6 +284,41 @@ struct NeededTimes {
   const std::vector<unsigned>* object_fields = nullptr;  // per object: TraceField bits read
 };
 
+// The time cells where an active effect may read a fragment of the ray's segments (w.segments),
+// widened by two cells on each side (a fragment's visibility cell, of its center time, may
+// differ from its resampling cell by rounding), in w.cells; null when every cell is kept.
+const TimeCellSet* read_cells(const std::vector<MotionObject>& objects, double time_step,
+                              const NeededTimes& needed, RayWorkspace& w) {
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+  for (const std::vector<TraceSegment>& segments : w.segments)
+    for (const TraceSegment& s : segments) {
+      lowest = std::min(lowest, s.time0);
+      highest = std::max(highest, s.time1);
+    }
+  if (!(highest >= lowest)) return nullptr;
+  const double first = std::floor(std::max(lowest, needed.begin) / time_step) - 2.0;
+  const double last = std::floor(std::min(highest, needed.end) / time_step) + 2.0;
+  if (!(last >= first) || last - first > double(1 << 16)) return nullptr;
+  w.cell_keep.assign(size_t(last - first) + 1, 0);
+  size_t first_effect = 0;  // flat index of object k's first effect
+  for (size_t k = 0; k < objects.size(); first_effect += objects[k++].effects.size())
+    for (const TraceSegment& s : w.segments[k])
+      for (size_t e = 0; e < objects[k].effects.size(); ++e) {
+        const size_t flat = first_effect + e;
+        if (!needed.active[flat]) continue;
+        const std::vector<uint8_t>& triangles = (*needed.effect_triangles)[flat];
+        if (!triangles.empty() && triangles[size_t(s.triangle)] == 0) continue;
+        const auto [begin, end] = (*needed.effect_ranges)[flat];
+        const double from = std::max(s.time0, begin), to = std::min(s.time1, end);
+        if (!(to >= from)) continue;
+        const double lo = std::max(first, std::floor(from / time_step) - 2.0);
+        const double hi = std::min(last, std::floor(to / time_step) + 2.0);
+        for (double c = lo; c <= hi; c += 1.0) w.cell_keep[size_t(c - first)] = 1;
+      }
+  w.cells = {first, w.cell_keep.data(), w.cell_keep.size()};
+  return &w.cells;
+}
+
 void collect_fragments(const Camera& camera, const std::vector<MotionObject>& objects,
                        const std::vector<std::unique_ptr<TaoIntersector>>& intersectors,
                        double time_step, const NeededTimes& needed, const Vec2& pixel,
@@ -300,8 +337,12 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
                                    w.hits, first_interval, last_interval);
     if (w.hits.empty()) continue;
     build_trace_segments(*objects[k].tao, w.hits, w.segments[k]);
-    resample_trace_times(w.segments[k], time_step, int(k), w.times, needed.begin, needed.end);
   }
+  // Only the time cells where an active effect may read a fragment are resampled: visibility
+  // compares the fragments of one cell only, so those of other cells never matter.
+  const TimeCellSet* cells = needed.active ? read_cells(objects, time_step, needed, w) : nullptr;
+  for (size_t k = 0; k < objects.size(); ++k)
+    resample_trace_times(w.segments[k], time_step, int(k), w.times, needed.begin, needed.end, cells);
   if (w.times.empty()) return;
   // Which fragments an active effect reads (every effect reads only fragments that overlap its
   // time range, speed lines only those on triangles near their seeds); visibility is needed for

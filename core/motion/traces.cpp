@@ -287,7 +287,7 @@ void evaluate_fragment(const TimeAggregateObject& tao, const TraceSegment& segme
 
 void resample_trace_times(const std::vector<TraceSegment>& segments, double time_step, int object,
                           std::vector<FragmentTimes>& fragments, double needed_begin,
-                          double needed_end) {
+                          double needed_end, const TimeCellSet* cells) {
   const double first_needed = std::floor(std::max(needed_begin, -1e300) / time_step);
   const double last_needed = std::floor(std::min(needed_end, 1e300) / time_step);
   for (size_t index = 0; index < segments.size(); ++index) {
@@ -300,6 +300,7 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
     f.segment = int(index);
     const double span = s.time1 - s.time0;
     if (span == 0.0) {
+      if (cells && !cells->contains(first_cell)) continue;
       f.time0 = f.time1 = f.center_time = s.time0;
       f.depth0 = f.depth1 = f.center_depth = s.depth0 + 0.5 * (s.depth1 - s.depth0);
       fragments.push_back(f);
@@ -310,21 +311,27 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
       const double x = span > 0.0 ? std::clamp((time - s.time0) / span, 0.0, 1.0) : 0.5;
       return s.depth0 + x * (s.depth1 - s.depth0);
     };
-    // Cell k covers [k dt, (k+1) dt); each cut is computed once, so neighbours share it.
+    // Cell k covers [k dt, (k+1) dt); each cut is computed once, so neighbours share it (the
+    // depth at a cut only when a fragment ends or begins there).
     double begin = std::max(s.time0, first_cell * time_step);
-    double begin_depth = depth_at(begin);
+    double begin_depth = 0.0;
+    bool begin_depth_known = false;
     for (double cell = first_cell; cell <= last_cell; cell += 1.0) {
       const double end = std::min(s.time1, (cell + 1.0) * time_step);
-      const double end_depth = depth_at(end);
-      if (end > begin) {
+      if (end > begin && (!cells || cells->contains(cell))) {
+        if (!begin_depth_known) begin_depth = depth_at(begin);
+        const double end_depth = depth_at(end);
         f.time0 = begin, f.depth0 = begin_depth;
         f.time1 = end, f.depth1 = end_depth;
         f.center_time = 0.5 * (begin + end);
         f.center_depth = depth_at(f.center_time);
         fragments.push_back(f);
+        begin_depth = end_depth;
+        begin_depth_known = true;
+      } else {
+        begin_depth_known = false;
       }
       begin = end;
-      begin_depth = end_depth;
     }
   }
 }

@@ -86,12 +86,26 @@ struct FragmentTimes {
   bool visible = true;
 };
 
+// A set of cells [k dt, (k+1) dt) of the time grid: cell k belongs to it when
+// first_cell <= k < first_cell + size and keep[k - first_cell] != 0.
+struct TimeCellSet {
+  double first_cell = 0.0;
+  const uint8_t* keep = nullptr;
+  size_t size = 0;
+  bool contains(double cell) const {
+    const double i = cell - first_cell;
+    return i >= 0.0 && i < double(size) && keep[size_t(i)] != 0;
+  }
+};
+
 // §5.3.4 on times only: what resample_trace_segments computes, as FragmentTimes appended to
-// `fragments` (same parameters, same fragments in the same order).
+// `fragments` (same parameters, same fragments in the same order). With `cells`, only the
+// fragments of those cells are produced (the others are left out, the kept ones unchanged).
 void resample_trace_times(const std::vector<TraceSegment>& segments, double time_step, int object,
                           std::vector<FragmentTimes>& fragments,
                           double needed_begin = -std::numeric_limits<double>::infinity(),
-                          double needed_end = std::numeric_limits<double>::infinity());
+                          double needed_end = std::numeric_limits<double>::infinity(),
+                          const TimeCellSet* cells = nullptr);
 
 // Sets `visible` as mark_visible_fragments does. `candidates`, if given, holds one byte per
 // fragment: only those with a nonzero byte get their visibility computed (the others, which no
