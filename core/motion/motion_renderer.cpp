@@ -284,9 +284,10 @@ struct NeededTimes {
   const std::vector<unsigned>* object_fields = nullptr;  // per object: TraceField bits read
 };
 
-// The time cells where an active effect may read a fragment of the ray's segments (w.segments),
-// widened by two cells on each side (a fragment's visibility cell, of its center time, may
-// differ from its resampling cell by rounding), in w.cells; null when every cell is kept.
+// The time cells where an active effect reads a fragment of the ray's segments (w.segments),
+// in w.cells; null when every cell is kept. Cell k of segment s holds the fragment
+// [max(s.time0, k dt), min(s.time1, (k+1) dt)] (resample_trace_times), read by effect e when
+// it overlaps e's time range and e reads s's triangle (as collect_fragments checks).
 const TimeCellSet* read_cells(const std::vector<MotionObject>& objects, double time_step,
                               const NeededTimes& needed, RayWorkspace& w) {
   double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
@@ -296,25 +297,38 @@ const TimeCellSet* read_cells(const std::vector<MotionObject>& objects, double t
       highest = std::max(highest, s.time1);
     }
   if (!(highest >= lowest)) return nullptr;
-  const double first = std::floor(std::max(lowest, needed.begin) / time_step) - 2.0;
-  const double last = std::floor(std::min(highest, needed.end) / time_step) + 2.0;
+  const double first = std::floor(std::max(lowest, needed.begin) / time_step);
+  const double last = std::floor(std::min(highest, needed.end) / time_step);
   if (!(last >= first) || last - first > double(1 << 16)) return nullptr;
   w.cell_keep.assign(size_t(last - first) + 1, 0);
   size_t first_effect = 0;  // flat index of object k's first effect
   for (size_t k = 0; k < objects.size(); first_effect += objects[k++].effects.size())
-    for (const TraceSegment& s : w.segments[k])
+    for (const TraceSegment& s : w.segments[k]) {
+      const double first_cell = std::max(std::floor(s.time0 / time_step), first);
+      const double last_cell = std::min(std::floor(s.time1 / time_step), last);
       for (size_t e = 0; e < objects[k].effects.size(); ++e) {
         const size_t flat = first_effect + e;
         if (!needed.active[flat]) continue;
         const std::vector<uint8_t>& triangles = (*needed.effect_triangles)[flat];
         if (!triangles.empty() && triangles[size_t(s.triangle)] == 0) continue;
         const auto [begin, end] = (*needed.effect_ranges)[flat];
-        const double from = std::max(s.time0, begin), to = std::min(s.time1, end);
-        if (!(to >= from)) continue;
-        const double lo = std::max(first, std::floor(from / time_step) - 2.0);
-        const double hi = std::min(last, std::floor(to / time_step) + 2.0);
-        for (double c = lo; c <= hi; c += 1.0) w.cell_keep[size_t(c - first)] = 1;
+        if (s.time0 == s.time1) {  // one fragment, in the first cell
+          if (first_cell <= last_cell && !(s.time1 < begin || s.time0 > end))
+            w.cell_keep[size_t(first_cell - first)] = 1;
+          continue;
+        }
+        // The cells of the fragments overlapping [begin, end], give or take one for rounding,
+        // each checked on the fragment's times as resample_trace_times cuts them.
+        const double lo = std::max(first_cell, std::floor(std::max(begin, s.time0) / time_step) - 1.0);
+        const double hi = std::min(last_cell, std::floor(std::min(end, s.time1) / time_step) + 1.0);
+        for (double c = lo; c <= hi; c += 1.0) {
+          const double time0 = c == first_cell ? std::max(s.time0, c * time_step)
+                                               : std::min(s.time1, c * time_step);
+          const double time1 = std::min(s.time1, (c + 1.0) * time_step);
+          if (time1 > time0 && !(time1 < begin || time0 > end)) w.cell_keep[size_t(c - first)] = 1;
+        }
       }
+    }
   w.cells = {first, w.cell_keep.data(), w.cell_keep.size()};
   return &w.cells;
 }

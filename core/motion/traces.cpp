@@ -301,6 +301,7 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
     const double span = s.time1 - s.time0;
     if (span == 0.0) {
       if (cells && !cells->contains(first_cell)) continue;
+      f.cell = first_cell;
       f.time0 = f.time1 = f.center_time = s.time0;
       f.depth0 = f.depth1 = f.center_depth = s.depth0 + 0.5 * (s.depth1 - s.depth0);
       fragments.push_back(f);
@@ -325,6 +326,7 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
         f.time1 = end, f.depth1 = end_depth;
         f.center_time = 0.5 * (begin + end);
         f.center_depth = depth_at(f.center_time);
+        f.cell = cell;
         fragments.push_back(f);
         begin_depth = end_depth;
         begin_depth_known = true;
@@ -410,7 +412,7 @@ void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step,
   double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
   for (size_t i = 0; i < n; ++i) {
     fragments[i].visible = true;
-    cell[i] = std::floor(fragments[i].center_time / time_step);
+    cell[i] = fragments[i].cell;
     lowest = std::min(lowest, cell[i]);
     highest = std::max(highest, cell[i]);
   }
@@ -484,6 +486,7 @@ void mark_visible_fragments(std::vector<TraceFragment>& fragments, double time_s
     FragmentTimes t;
     t.time0 = f.left.time, t.time1 = f.right.time, t.center_time = f.center.time;
     t.depth0 = f.left.depth, t.depth1 = f.right.depth, t.center_depth = f.center.depth;
+    t.cell = std::floor(f.center.time / time_step);
     times.push_back(t);
   }
   mark_visible_times(times, time_step);

@@ -81,6 +81,7 @@ struct FragmentSpan {
 struct FragmentTimes {
   double time0 = 0.0, time1 = 0.0, center_time = 0.0;    // left, right, center times
   double depth0 = 0.0, depth1 = 0.0, center_depth = 0.0;  // and depths there
+  double cell = 0.0;  // k of the time cell [k dt, (k+1) dt) it was cut from
   int object = 0;
   int segment = 0;  // index of its segment in the list given to resample_trace_times
   bool visible = true;
@@ -107,7 +108,8 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
                           double needed_end = std::numeric_limits<double>::infinity(),
                           const TimeCellSet* cells = nullptr);
 
-// Sets `visible` as mark_visible_fragments does. `candidates`, if given, holds one byte per
+// Sets `visible` as mark_visible_fragments does, the time cells being the fragments' `cell`
+// (time_step is not read). `candidates`, if given, holds one byte per
 // fragment: only those with a nonzero byte get their visibility computed (the others, which no
 // effect will read, stay visible = true); every fragment may still hide a candidate.
 void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step,
@@ -168,7 +170,8 @@ void evaluate_fragment(const TimeAggregateObject& tao, const TraceSegment& segme
                        const Vec3& origin, const Vec3& direction, TraceFragment& fragment);
 
 // Sets `visible` on the fragments of one ray (all objects): a fragment is occluded when another
-// fragment of the same time cell covers its center time at a smaller depth.
+// fragment of the same time cell (the cell of its center time) covers its center time at a
+// smaller depth.
 void mark_visible_fragments(std::vector<TraceFragment>& fragments, double time_step);
 
 }  // namespace impasto
