@@ -36,6 +36,7 @@ struct RayWorkspace {
   std::vector<uint8_t> readers;
   std::vector<uint8_t> cell_keep;  // the time cells some active effect reads (read_cells)
   TimeCellSet cells;
+  std::vector<std::pair<double, double>> ranges;  // read_cells: the active effects' times
   // The ray's fragments are fragments[0, fragment_count); the vector only grows, so that its
   // elements are not constructed again for every ray.
   std::vector<TraceFragment> fragments;
@@ -290,6 +291,24 @@ struct NeededTimes {
 // it overlaps e's time range and e reads s's triangle (as collect_fragments checks).
 const TimeCellSet* read_cells(const std::vector<MotionObject>& objects, double time_step,
                               const NeededTimes& needed, RayWorkspace& w) {
+  // Without triangle filters, and with active time ranges that join into one interval (the
+  // needed times), nearly every cell is read: keep them all rather than check each.
+  w.ranges.clear();
+  bool filtered = false;
+  for (size_t flat = 0; flat < needed.effect_ranges->size() && !filtered; ++flat) {
+    if (!needed.active[flat]) continue;
+    filtered = !(*needed.effect_triangles)[flat].empty();
+    w.ranges.push_back((*needed.effect_ranges)[flat]);
+  }
+  if (!filtered) {
+    std::sort(w.ranges.begin(), w.ranges.end());
+    bool joined = true;
+    for (size_t k = 1; k < w.ranges.size() && joined; ++k) {
+      joined = w.ranges[k].first <= w.ranges[k - 1].second;
+      w.ranges[k].second = std::max(w.ranges[k].second, w.ranges[k - 1].second);
+    }
+    if (joined) return nullptr;
+  }
   double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
   for (const std::vector<TraceSegment>& segments : w.segments)
     for (const TraceSegment& s : segments) {
@@ -304,14 +323,22 @@ const TimeCellSet* read_cells(const std::vector<MotionObject>& objects, double t
   size_t first_effect = 0;  // flat index of object k's first effect
   for (size_t k = 0; k < objects.size(); first_effect += objects[k++].effects.size())
     for (const TraceSegment& s : w.segments[k]) {
-      const double first_cell = std::max(std::floor(s.time0 / time_step), first);
-      const double last_cell = std::min(std::floor(s.time1 / time_step), last);
+      double first_cell = 0.0, last_cell = -1.0;
+      bool cells_known = false;
       for (size_t e = 0; e < objects[k].effects.size(); ++e) {
         const size_t flat = first_effect + e;
         if (!needed.active[flat]) continue;
         const std::vector<uint8_t>& triangles = (*needed.effect_triangles)[flat];
         if (!triangles.empty() && triangles[size_t(s.triangle)] == 0) continue;
         const auto [begin, end] = (*needed.effect_ranges)[flat];
+        // Every fragment of s lies in [s.time0, s.time1] (a cut k dt after s.time0's cell is
+        // >= s.time0 in floating point too).
+        if (s.time1 < begin || s.time0 > end) continue;
+        if (!cells_known) {
+          first_cell = std::max(std::floor(s.time0 / time_step), first);
+          last_cell = std::min(std::floor(s.time1 / time_step), last);
+          cells_known = true;
+        }
         if (s.time0 == s.time1) {  // one fragment, in the first cell
           if (first_cell <= last_cell && !(s.time1 < begin || s.time0 > end))
             w.cell_keep[size_t(first_cell - first)] = 1;

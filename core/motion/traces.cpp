@@ -95,30 +95,34 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
   SegmentScratch& s = scratch;
   const uint64_t n_f = uint64_t(tao.triangle_count());
   const int last_interval = tao.sample_count() - 2;
-  // Each (TVE, hit) pair as one integer key, TVE = interval * N_F + triangle in the high bits
-  // and the hit's index in the low ones: sorting the keys sorts by TVE, and hits are sorted by
-  // distance, so each TVE's hits stay in ray order.
+  // Each (TVE, hit) pair as one integer key: from the high bits down, the TVE's interval, its
+  // triangle and the hit's index. Sorting the keys sorts by TVE (interval-major, as
+  // interval * N_F + triangle), and hits are sorted by distance, so each TVE's hits stay in
+  // ray order.
   const int hit_bits = bit_width(uint64_t(hits.size()));
-  const int key_bits = hit_bits + bit_width(uint64_t(tao.sample_count() - 1) * n_f);
+  const int triangle_bits = bit_width(n_f);
+  const int tve_shift = hit_bits + triangle_bits;  // of the interval
+  const int key_bits = tve_shift + bit_width(uint64_t(tao.sample_count() - 1));
   if (key_bits > 64)  // would need more than 2^64 bytes of TAO and hits
     throw std::length_error("build_trace_segments: too many TVEs and hits for 64-bit keys");
   const uint64_t hit_mask = (uint64_t(1) << hit_bits) - 1;
+  const uint64_t triangle_mask = (uint64_t(1) << triangle_bits) - 1;
   s.keys.clear();
   const auto& edge_start = tao.edge_triangle_start();
   const auto& edge_triangles = tao.edge_triangles();
   for (size_t h = 0; h < hits.size(); ++h) {
     const TaoHit& hit = hits[h];
+    const uint64_t step = uint64_t(hit.step) << tve_shift;
     if (!hit.on_patch) {
       // The triangle at sample i closes TVE i-1 and opens TVE i.
-      const uint64_t tve = uint64_t(hit.step) * n_f + uint64_t(hit.primitive);
-      if (hit.step - 1 >= 0) s.keys.push_back(((tve - n_f) << hit_bits) | h);
-      if (hit.step <= last_interval) s.keys.push_back((tve << hit_bits) | h);
+      const uint64_t key = step | (uint64_t(hit.primitive) << hit_bits) | h;
+      if (hit.step - 1 >= 0) s.keys.push_back(key - (uint64_t(1) << tve_shift));
+      if (hit.step <= last_interval) s.keys.push_back(key);
     } else {
       const int begin = edge_start[size_t(hit.primitive)];
       const int end = edge_start[size_t(hit.primitive) + 1];
       for (int k = begin; k < end; ++k)
-        s.keys.push_back(
-            ((uint64_t(hit.step) * n_f + uint64_t(edge_triangles[size_t(k)])) << hit_bits) | h);
+        s.keys.push_back(step | (uint64_t(edge_triangles[size_t(k)]) << hit_bits) | h);
     }
   }
   sort_keys(s.keys, s.sort_buffer, key_bits);
@@ -135,8 +139,8 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
   };
   // One segment from a consecutive entry / exit pair of a TVE, hits ordered in time.
   const auto add_segment = [&](uint64_t tve, int hit0, int hit1) {
-    const int interval = int(tve / n_f);
-    const int triangle = int(tve % n_f);
+    const int interval = int(tve >> triangle_bits);
+    const int triangle = int(tve & triangle_mask);
     const TaoHit& h0 = hits[size_t(hit0)];
     const TaoHit& h1 = hits[size_t(hit1)];
     TraceSegment seg;
