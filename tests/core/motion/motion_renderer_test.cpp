@@ -385,6 +385,53 @@ TEST(MotionRenderer, DefaultTraceStepIsTheMeanSampleSpacingNotAKinksSpacing) {
   EXPECT_NEAR(renderer.combined().at(24, 18).a, t1 - t0, 1e-6);
 }
 
+// What the renderer must write at pixel (x, y) of a one-ray-per-pixel frame without a
+// background: every effect of every object run on all the ray's trace fragments
+// (trace_fragments keeps them all, with every surface property), composited. `emitted` counts
+// the pixels where each effect (flat index over the objects' stacks) emits.
+CoveragePixel pixel_from_all_fragments(const MotionRenderer& renderer, const Camera& camera,
+                                       const std::vector<MotionObject>& objects, int x, int y,
+                                       std::vector<int>* emitted = nullptr) {
+  const Vec2 pixel(x + 0.5, y + 0.5);
+  const std::vector<TraceFragment> fragments = renderer.trace_fragments(pixel);
+  const Vec3 direction = camera.unproject(pixel, 1.0) - camera.unproject(pixel, 0.0);
+  std::vector<CoverageFragment> all;
+  size_t flat = 0;
+  for (size_t k = 0; k < objects.size(); ++k) {
+    const TraceFragment* first = fragments.data();
+    while (first != fragments.data() + fragments.size() && first->object != int(k)) ++first;
+    const TraceFragment* last = first;
+    while (last != fragments.data() + fragments.size() && last->object == int(k)) ++last;
+    for (const MotionEffect& e : objects[k].effects) {
+      const size_t before = all.size();
+      run_motion_effect(e, *objects[k].tao, objects[k].shader, FragmentSpan(first, last), direction, all);
+      if (emitted) {
+        emitted->resize(std::max(emitted->size(), flat + 1));
+        (*emitted)[flat] += all.size() > before;
+      }
+      ++flat;
+    }
+  }
+  return composite_coverage(all, 1e10);
+}
+
+// Renders `objects` and checks every pixel against pixel_from_all_fragments, bit for bit;
+// returns the per-effect counts of pixels where it emits.
+std::vector<int> expect_frame_from_all_fragments(const Camera& camera,
+                                                 const std::vector<MotionObject>& objects,
+                                                 const MotionRenderSettings& settings = {}) {
+  MotionRenderer renderer(camera, objects, settings);
+  EXPECT_TRUE(renderer.render());
+  std::vector<int> emitted;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const CoveragePixel expected = pixel_from_all_fragments(renderer, camera, objects, x, y, &emitted);
+      EXPECT_EQ(renderer.combined().at(x, y), expected.rgba) << x << ", " << y;
+      EXPECT_EQ(renderer.depth().at(x, y), float(expected.depth)) << x << ", " << y;
+    }
+  return emitted;
+}
+
 TEST(MotionRenderer, SkippingPixelsAndFragmentsNoEffectReadsChangesNoPixel) {
   // The renderer runs speed lines only near the screen paths of their seeds' triangles, and
   // evaluates only fragments some effect reads. Running every effect on every traced fragment
@@ -412,28 +459,80 @@ TEST(MotionRenderer, SkippingPixelsAndFragmentsNoEffectReadsChangesNoPixel) {
   blur.weights = {0.5, 1.0, 2.0};
   blur.opacity = 0.5f;
   object.effects = {instant, lines, blur};
-  MotionRenderer renderer(camera, {object}, {});
-  ASSERT_TRUE(renderer.render());
-  int speed_line_pixels = 0, covered = 0;
-  for (int y = 0; y < camera.height(); ++y)
-    for (int x = 0; x < camera.width(); ++x) {
-      const Vec2 pixel(x + 0.5, y + 0.5);
-      const std::vector<TraceFragment> fragments = renderer.trace_fragments(pixel);
-      const Vec3 direction = camera.unproject(pixel, 1.0) - camera.unproject(pixel, 0.0);
-      std::vector<CoverageFragment> all;
-      for (const MotionEffect& e : object.effects) {
-        const size_t before = all.size();
-        run_motion_effect(e, *object.tao, object.shader, fragments, direction, all);
-        if (e.kind == MotionEffectKind::SpeedLines) speed_line_pixels += all.size() > before;
-      }
-      const CoveragePixel expected = composite_coverage(all, 1e10);
-      const Vec4f got = renderer.combined().at(x, y);
-      EXPECT_EQ(got, expected.rgba) << x << ", " << y;
-      EXPECT_EQ(renderer.depth().at(x, y), float(expected.depth)) << x << ", " << y;
-      covered += expected.rgba.a > 0.0f;
-    }
-  EXPECT_GT(speed_line_pixels, 20);
-  EXPECT_GT(covered, 300);
+  const std::vector<int> emitted = expect_frame_from_all_fragments(camera, {object});
+  ASSERT_EQ(emitted.size(), 3u);
+  EXPECT_GT(emitted[0], 300);  // instant render
+  EXPECT_GT(emitted[1], 20);   // speed lines
+  EXPECT_GT(emitted[2], 300);  // blur
+}
+
+TEST(MotionRenderer, ResamplingOnlyTheCellsAndFieldsEffectsReadChangesNoPixel) {
+  // The renderer resamples only the time cells an active effect reads and evaluates only the
+  // surface properties its object's effects read; trace_fragments keeps every cell and
+  // property. Stacks with gaps between their effects' times, hidden surfaces, time shift,
+  // stroboscopic images, speed lines and two objects that hide each other must give the same
+  // frame both ways, bit for bit.
+  const Camera camera = test::camera_at({0, 0, 6}, 64, 48);
+  const test::MeshData ball = test::uv_sphere(8, 12, 0.7);
+  auto textured = std::make_shared<ImageRGBA>(4, 4, Vec4f(0.0f));
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) textured->at(x, y) = Vec4f(float((x + y) % 2), 0.5f, 0.25f * float(y), 1.0f);
+  MotionObject spinning;
+  spinning.tao = test::sample_motion(ball, uniform_sample_times(0.0, 1.0, 33), [](const Vec3& p, double t) {
+    return test::rotate_z(test::rotate_y(p, 5.0 * t), 1.5 * t * t) + Vec3(-1.5 + 3.0 * t, 0.2, 0.0);
+  });
+  spinning.shader = lit_shader();
+  spinning.shader.texture = textured;
+  MotionObject box;
+  box.tao = test::sample_motion(test::box({-1.2, -0.2, -0.3}, {1.2, 0.2, 0.3}, 2),
+                                uniform_sample_times(0.0, 1.0, 21), [](const Vec3& p, double t) {
+                                  return test::rotate_z(p, 3.0 * t) + Vec3(0.0, 0.0, 0.5 - t);
+                                });
+  box.shader = lit_shader();
+  MotionEffect early_instant;  // far from the blur's times: a gap of unread cells
+  early_instant.time = 0.15;
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.55;
+  blur.time_end = 0.9;
+  blur.weights = {0.2, 1.5, 0.0, 3.0};
+  blur.include_occluded = true;
+  MotionEffect lines;
+  lines.kind = MotionEffectKind::SpeedLines;
+  lines.time = 0.7;
+  lines.time_end = 0.7;
+  lines.seed_vertices = {5, 20, 33};
+  lines.line_width = 0.08;
+  lines.line_length = 0.5;
+  lines.include_occluded = true;
+  MotionEffect shifted_instant;
+  shifted_instant.time = 0.6;
+  shifted_instant.time_shift = -0.02;
+  MotionEffect strobe;
+  strobe.kind = MotionEffectKind::Stroboscopic;
+  strobe.time = 0.9;
+  strobe.strobe_spacing = 0.15;
+  strobe.strobe_length = 0.1;
+  strobe.strobe_fade_time = 0.7;
+  strobe.angle_falloff = 0.5;
+  strobe.opacity = 0.6f;
+  MotionEffect shifted_strobe = strobe;
+  shifted_strobe.time_shift = 0.01;
+  shifted_strobe.include_occluded = true;
+
+  spinning.effects = {early_instant, lines, blur};
+  box.effects = {blur, early_instant};
+  std::vector<int> emitted = expect_frame_from_all_fragments(camera, {spinning, box});
+  ASSERT_EQ(emitted.size(), 5u);
+  for (size_t e = 0; e < emitted.size(); ++e) EXPECT_GT(emitted[e], e == 1 ? 5 : 30) << "effect " << e;
+
+  spinning.effects = {strobe, early_instant};
+  box.effects = {shifted_strobe, shifted_instant};
+  MotionRenderSettings fine;
+  fine.trace_time_step = 0.0071;
+  emitted = expect_frame_from_all_fragments(camera, {spinning, box}, fine);
+  ASSERT_EQ(emitted.size(), 4u);
+  for (size_t e = 0; e < emitted.size(); ++e) EXPECT_GT(emitted[e], 30) << "effect " << e;
 }
 
 TEST(CoverageComposite, AddsCoverageFrontToBackClampedAtOne) {
