@@ -416,7 +416,6 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
   // Surface properties only where an effect will read them. Consecutive fragments of a segment
   // share their cut: the right end of one is the left end of the next, evaluated once.
   const FragmentTimes* previous = nullptr;  // of the last fragment kept, if evaluated
-  TracePoint shared_left;
   for (size_t i = 0; i < w.times.size(); ++i) {
     const FragmentTimes& t = w.times[i];
     if (needed.active && !((w.readers[i] & 2) || ((w.readers[i] & 1) && t.visible))) continue;
@@ -428,10 +427,10 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
     const bool share = evaluate && previous && previous->object == t.object &&
                        previous->segment == t.segment && previous->time1 == t.time0 &&
                        previous->time1 > previous->time0;
-    if (share) shared_left = w.fragments[w.fragment_count - 1].right;
     if (w.fragment_count == w.fragments.size()) w.fragments.emplace_back();
-    make_trace_fragment(tao, segment, t, origin, direction, evaluate, fields,
-                        share ? &shared_left : nullptr, w.fragments[w.fragment_count++]);
+    const TracePoint* shared_left = share ? &w.fragments[w.fragment_count - 1].right : nullptr;
+    make_trace_fragment(tao, segment, t, origin, direction, evaluate, fields, shared_left,
+                        w.fragments[w.fragment_count++]);
     previous = evaluate ? &t : nullptr;
   }
 }

@@ -107,24 +107,31 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
     throw std::length_error("build_trace_segments: too many TVEs and hits for 64-bit keys");
   const uint64_t hit_mask = (uint64_t(1) << hit_bits) - 1;
   const uint64_t triangle_mask = (uint64_t(1) << triangle_bits) - 1;
-  s.keys.clear();
   const auto& edge_start = tao.edge_triangle_start();
   const auto& edge_triangles = tao.edge_triangles();
+  // Written through a pointer into storage sized for two TVEs a hit (a manifold mesh), grown
+  // for edges of more triangles.
+  if (s.keys.size() < 2 * hits.size()) s.keys.resize(2 * hits.size());
+  size_t count = 0;
   for (size_t h = 0; h < hits.size(); ++h) {
     const TaoHit& hit = hits[h];
     const uint64_t step = uint64_t(hit.step) << tve_shift;
     if (!hit.on_patch) {
       // The triangle at sample i closes TVE i-1 and opens TVE i.
       const uint64_t key = step | (uint64_t(hit.primitive) << hit_bits) | h;
-      if (hit.step - 1 >= 0) s.keys.push_back(key - (uint64_t(1) << tve_shift));
-      if (hit.step <= last_interval) s.keys.push_back(key);
+      if (count + 2 > s.keys.size()) s.keys.resize(2 * s.keys.size() + 2);
+      if (hit.step - 1 >= 0) s.keys[count++] = key - (uint64_t(1) << tve_shift);
+      if (hit.step <= last_interval) s.keys[count++] = key;
     } else {
       const int begin = edge_start[size_t(hit.primitive)];
       const int end = edge_start[size_t(hit.primitive) + 1];
+      if (count + size_t(end - begin) > s.keys.size())
+        s.keys.resize(2 * s.keys.size() + size_t(end - begin));
       for (int k = begin; k < end; ++k)
-        s.keys.push_back(step | (uint64_t(edge_triangles[size_t(k)]) << hit_bits) | h);
+        s.keys[count++] = step | (uint64_t(edge_triangles[size_t(k)]) << hit_bits) | h;
     }
   }
+  s.keys.resize(count);
   sort_keys(s.keys, s.sort_buffer, key_bits);
   const std::vector<uint64_t>& keys = s.keys;
   const auto hit_of = [&](size_t k) { return int(keys[k] & hit_mask); };
@@ -240,15 +247,16 @@ TracePoint interpolate(const TraceFragment& f, double time) {
   return p;
 }
 
-TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& s, double time,
-                            const Vec3& origin, const Vec3& direction, unsigned fields) {
+namespace {
+// evaluate_segment written to `p` (every member), without a temporary to copy.
+void evaluate_into(const TimeAggregateObject& tao, const TraceSegment& s, double time,
+                   const Vec3& origin, const Vec3& direction, unsigned fields, TracePoint& p) {
   const double span = s.time1 - s.time0;
   const double x = span > 0.0 ? std::clamp((time - s.time0) / span, 0.0, 1.0) : 0.5;
   const Vec3 w = s.barycentric0 + x * (s.barycentric1 - s.barycentric0);
   const auto& t = tao.triangles()[size_t(s.triangle)];
   const double t_i = tao.times()[size_t(s.interval)], t_next = tao.times()[size_t(s.interval) + 1];
   const double r = std::clamp((time - t_i) / (t_next - t_i), 0.0, 1.0);
-  TracePoint p;
   p.time = span > 0.0 ? time : s.time0;
   p.depth = s.depth0 + x * (s.depth1 - s.depth0);
   p.position = origin + p.depth * direction;
@@ -257,29 +265,40 @@ TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& 
     const Vec3 n0(tao.normal(s.interval, t[c])), n1(tao.normal(s.interval + 1, t[c]));
     n += w[c] * (n0 + r * (n1 - n0));
   }
+  p.uv = Vec2(0.0);
   if (tao.has_uvs())
     for (int c = 0; c < 3; ++c) p.uv += w[c] * tao.uv(t[c]);
+  p.motion = Vec3(0.0);
   if (fields & kTraceMotion)
     for (int c = 0; c < 3; ++c) {
       const Vec3 m0 = tao.motion_vector(s.interval, t[c]), m1 = tao.motion_vector(s.interval + 1, t[c]);
       p.motion += w[c] * (m0 + r * (m1 - m0));
     }
+  p.reference = Vec3(0.0);
   if (fields & kTraceReference)
     for (int c = 0; c < 3; ++c) p.reference += w[c] * tao.reference_position(t[c]);
   const double length = glm::length(n);
   p.normal = length > 0.0 ? n / length : Vec3(0.0, 0.0, 1.0);
-  return p;
 }
 
-namespace {
-// Time and depth only: what visibility needs.
-TracePoint time_and_depth(double time, double depth) {
-  TracePoint p;
+// Time and depth only, the other members at their defaults: what visibility needs.
+void set_time_and_depth(double time, double depth, TracePoint& p) {
   p.time = time;
   p.depth = depth;
-  return p;
+  p.position = Vec3(0.0);
+  p.normal = Vec3(0.0, 0.0, 1.0);
+  p.uv = Vec2(0.0);
+  p.motion = Vec3(0.0);
+  p.reference = Vec3(0.0);
 }
 }  // namespace
+
+TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& s, double time,
+                            const Vec3& origin, const Vec3& direction, unsigned fields) {
+  TracePoint p;
+  evaluate_into(tao, s, time, origin, direction, fields, p);
+  return p;
+}
 
 void evaluate_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
                        const Vec3& origin, const Vec3& direction, TraceFragment& f) {
@@ -359,20 +378,21 @@ void make_trace_fragment(const TimeAggregateObject& tao, const TraceSegment& seg
   f.segment = times.segment;
   f.visible = times.visible;
   if (!evaluate) {
-    f.left = time_and_depth(times.time0, times.depth0);
-    f.right = time_and_depth(times.time1, times.depth1);
-    f.center = time_and_depth(times.center_time, times.center_depth);
+    set_time_and_depth(times.time0, times.depth0, f.left);
+    set_time_and_depth(times.time1, times.depth1, f.right);
+    set_time_and_depth(times.center_time, times.center_depth, f.center);
     return;
   }
-  f.left = left ? *left : evaluate_segment(tao, segment, times.time0, origin, direction, fields);
+  if (left) f.left = *left;
+  else evaluate_into(tao, segment, times.time0, origin, direction, fields, f.left);
   if (times.time1 == times.time0) {
     f.right = f.left;
     f.center = f.left;
     return;
   }
-  f.right = evaluate_segment(tao, segment, times.time1, origin, direction, fields);
-  f.center = fields & kTraceCenter ? interpolate(f, times.center_time)
-                                   : time_and_depth(times.center_time, times.center_depth);
+  evaluate_into(tao, segment, times.time1, origin, direction, fields, f.right);
+  if (fields & kTraceCenter) f.center = interpolate(f, times.center_time);
+  else set_time_and_depth(times.center_time, times.center_depth, f.center);
 }
 
 void resample_trace_segments(const TimeAggregateObject& tao,
