@@ -150,7 +150,9 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
     const int triangle = int(tve & triangle_mask);
     const TaoHit& h0 = hits[size_t(hit0)];
     const TaoHit& h1 = hits[size_t(hit1)];
-    TraceSegment seg;
+    // Written in place: a local copied in would be stored in 8-byte pieces and reloaded in
+    // 16-byte ones, which stalls store forwarding.
+    TraceSegment& seg = segments.emplace_back();
     seg.triangle = triangle;
     seg.interval = interval;
     const bool swap = h1.time < h0.time;
@@ -162,7 +164,6 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
     seg.barycentric1 = hit_barycentric(tao, b, triangle);
     seg.component = hit0;  // replaced by the component number below
     unite(parent, hit0, hit1);
-    segments.push_back(seg);
   };
   std::vector<int>& kept = s.kept;  // indices into keys
   for (size_t first = 0; first < keys.size();) {
@@ -318,16 +319,15 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
     const double first_cell = std::max(std::floor(s.time0 / time_step), first_needed);
     const double last_cell = std::min(std::floor(s.time1 / time_step), last_needed);
     if (first_cell > last_cell) continue;
-    FragmentTimes f;
-    f.object = object;
-    f.segment = int(index);
     const double span = s.time1 - s.time0;
     if (span == 0.0) {
       if (cells && !cells->contains(first_cell)) continue;
+      FragmentTimes& f = fragments.emplace_back();
+      f.object = object;
+      f.segment = int(index);
       f.cell = first_cell;
       f.time0 = f.time1 = f.center_time = s.time0;
       f.depth0 = f.depth1 = f.center_depth = s.depth0 + 0.5 * (s.depth1 - s.depth0);
-      fragments.push_back(f);
       continue;
     }
     // The depth at `time` in [time0, time1], linear along the segment.
@@ -345,12 +345,15 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
       if (end > begin && (!cells || cells->contains(cell))) {
         if (!begin_depth_known) begin_depth = depth_at(begin);
         const double end_depth = depth_at(end);
+        // Written in place (a local copied in would stall store forwarding).
+        FragmentTimes& f = fragments.emplace_back();
+        f.object = object;
+        f.segment = int(index);
         f.time0 = begin, f.depth0 = begin_depth;
         f.time1 = end, f.depth1 = end_depth;
         f.center_time = 0.5 * (begin + end);
         f.center_depth = depth_at(f.center_time);
         f.cell = cell;
-        fragments.push_back(f);
         begin_depth = end_depth;
         begin_depth_known = true;
       } else {
