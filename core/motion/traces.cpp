@@ -425,10 +425,48 @@ double nearer_than_center(const FragmentTimes& f) {
 }
 }  // namespace
 
+namespace {
+// Marks the candidates among the fragments `first` ... `last` (indices into `fragments`, one
+// time cell) hidden when some other fragment of the cell hides their center.
+void mark_hidden_in_cell(std::vector<FragmentTimes>& fragments, const int* first, const int* last,
+                         const uint8_t* candidates) {
+  for (const int* a = first; a != last; ++a) {
+    if (candidates && !candidates[*a]) continue;
+    FragmentTimes& f = fragments[size_t(*a)];
+    const double t = f.center_time, nearer = nearer_than_center(f);
+    for (const int* b = first; b != last; ++b)
+      if (b != a && occludes(fragments[size_t(*b)], t, nearer)) {
+        f.visible = false;
+        break;
+      }
+  }
+}
+}  // namespace
+
 void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step,
                         const uint8_t* candidates) {
   const size_t n = fragments.size();
   if (n == 0) return;
+  if (n <= 64) {
+    // The few fragments of a typical ray, ordered by cell with an insertion sort (they come
+    // nearly in cell order, segment after segment), on the stack.
+    int order[64];
+    for (size_t i = 0; i < n; ++i) {
+      fragments[i].visible = true;
+      const double cell = fragments[i].cell;
+      size_t j = i;
+      for (; j > 0 && fragments[size_t(order[j - 1])].cell > cell; --j) order[j] = order[j - 1];
+      order[j] = int(i);
+    }
+    for (size_t first = 0; first < n;) {
+      size_t last = first + 1;
+      const double cell = fragments[size_t(order[first])].cell;
+      while (last < n && fragments[size_t(order[last])].cell == cell) ++last;
+      if (last - first > 1) mark_hidden_in_cell(fragments, order + first, order + last, candidates);
+      first = last;
+    }
+    return;
+  }
   // Group the fragments by time cell: a counting sort on the cell numbers when they span a
   // range comparable to the fragment count (always, unless an effect reads all of time at a
   // fine step), else a comparison sort.
@@ -473,16 +511,7 @@ void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step,
     const size_t count = size_t(last - first);
     if (count < 2) continue;
     if (count <= 24) {
-      for (const int* a = first; a != last; ++a) {
-        if (candidates && !candidates[*a]) continue;
-        FragmentTimes& f = fragments[size_t(*a)];
-        const double t = f.center_time, nearer = nearer_than_center(f);
-        for (const int* b = first; b != last; ++b)
-          if (b != a && occludes(fragments[size_t(*b)], t, nearer)) {
-            f.visible = false;
-            break;
-          }
-      }
+      mark_hidden_in_cell(fragments, first, last, candidates);
       continue;
     }
     nearest_first.clear();

@@ -169,5 +169,58 @@ TEST(Traces, OccludedFragmentsAreKeptAndMarked) {
   EXPECT_NEAR(hidden, 0.25, 1e-9);
 }
 
+TEST(Traces, VisibilityIsTheNearestSurfaceAtTheCenterWithinEachCell) {
+  // Random fragments in a few time cells, in small and large numbers (the small-ray, the
+  // bucketed and the depth-sorted paths of mark_visible_times): a fragment is hidden exactly when
+  // another fragment of its cell covers its center time at a depth in front of its center, and
+  // candidates restrict the work, not the answer.
+  uint64_t state = 12345;
+  const auto uniform = [&]() {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) / double(1ull << 53);
+  };
+  const double step = 0.1;
+  for (int count : {3, 20, 64, 65, 300}) {
+    for (int cells : {1, 4}) {
+      std::vector<FragmentTimes> fragments(static_cast<size_t>(count));
+      for (FragmentTimes& f : fragments) {
+        f.cell = std::floor(uniform() * cells);
+        f.time0 = (f.cell + uniform()) * step;
+        f.time1 = std::min((f.cell + 1) * step, f.time0 + uniform() * 0.05);
+        if (uniform() < 0.1) f.time1 = f.time0;  // a surface passing the ray in an instant
+        f.center_time = 0.5 * (f.time0 + f.time1);
+        f.depth0 = 1.0 + 4.0 * uniform();
+        f.depth1 = f.depth0 + uniform() - 0.5;
+        f.center_depth = 0.5 * (f.depth0 + f.depth1);
+      }
+      std::vector<uint8_t> candidates(fragments.size());
+      for (uint8_t& c : candidates) c = uniform() < 0.5;
+      std::vector<FragmentTimes> all = fragments, some = fragments;
+      mark_visible_times(all, step);
+      mark_visible_times(some, step, candidates.data());
+      int hidden = 0;
+      for (size_t a = 0; a < fragments.size(); ++a) {
+        const FragmentTimes& f = fragments[a];
+        bool expected = true;
+        for (size_t b = 0; b < fragments.size(); ++b) {
+          const FragmentTimes& g = fragments[b];
+          if (b == a || g.cell != f.cell || f.center_time < g.time0 || f.center_time > g.time1) continue;
+          const double x = g.time1 > g.time0 ? (f.center_time - g.time0) / (g.time1 - g.time0) : 0.5;
+          if (g.depth0 + x * (g.depth1 - g.depth0) < f.center_depth - 1e-9 * std::max(1.0, f.center_depth))
+            expected = false;
+        }
+        EXPECT_EQ(all[a].visible, expected) << count << " fragments, fragment " << a;
+        if (candidates[a]) {
+          EXPECT_EQ(some[a].visible, expected) << count << " fragments, fragment " << a;
+        }
+        hidden += !expected;
+      }
+      if (count >= 20) {
+        EXPECT_GT(hidden, 0) << count;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace impasto
