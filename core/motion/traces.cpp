@@ -45,9 +45,12 @@ int bit_width(uint64_t n) {
 }
 
 // Sorts `keys` ascending: insertion sort for the few keys of a typical ray, else least
-// significant digit radix sort on the `key_bits` low bits (8 bits a pass), which beats
-// comparison sorts on the hundreds of random keys of a finely sampled TAO.
-void sort_keys(std::vector<uint64_t>& keys, std::vector<uint64_t>& scratch, int key_bits) {
+// significant digit radix sort on bits [sorted_bits, key_bits) (8 bits a pass), which beats
+// comparison sorts on the hundreds of random keys of a finely sampled TAO. The keys must
+// already be ascending in their `sorted_bits` low bits wherever the higher bits are equal
+// (the radix sort is stable).
+void sort_keys(std::vector<uint64_t>& keys, std::vector<uint64_t>& scratch, int sorted_bits,
+               int key_bits) {
   const size_t n = keys.size();
   if (n <= 48) {
     for (size_t i = 1; i < n; ++i) {
@@ -61,7 +64,7 @@ void sort_keys(std::vector<uint64_t>& keys, std::vector<uint64_t>& scratch, int 
   scratch.resize(n);
   uint64_t* from = keys.data();
   uint64_t* to = scratch.data();
-  for (int shift = 0; shift < key_bits; shift += 8) {
+  for (int shift = sorted_bits; shift < key_bits; shift += 8) {
     size_t count[257] = {0};
     for (size_t i = 0; i < n; ++i) ++count[((from[i] >> shift) & 0xff) + 1];
     if (count[((from[0] >> shift) & 0xff) + 1] == n) continue;  // one digit value: nothing to do
@@ -132,7 +135,8 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
     }
   }
   s.keys.resize(count);
-  sort_keys(s.keys, s.sort_buffer, key_bits);
+  // Keys are written in hit order, so the hit bits need no sorting pass.
+  sort_keys(s.keys, s.sort_buffer, hit_bits, key_bits);
   const std::vector<uint64_t>& keys = s.keys;
   const auto hit_of = [&](size_t k) { return int(keys[k] & hit_mask); };
 
