@@ -148,6 +148,10 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
   const auto same_distance = [&](const TaoHit& a, const TaoHit& b) {
     return std::abs(a.distance - b.distance) <= 1e-9 * std::max(1.0, std::abs(b.distance));
   };
+  // At most one segment per two keys: the storage is made once (one bulk fill rather than
+  // one per segment) and cut to the segments made at the end.
+  segments.resize(keys.size() / 2);
+  size_t segment_count = 0;
   // One segment from a consecutive entry / exit pair of a TVE, hits ordered in time.
   const auto add_segment = [&](uint64_t tve, int hit0, int hit1) {
     const int interval = int(tve >> triangle_bits);
@@ -156,7 +160,7 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
     const TaoHit& h1 = hits[size_t(hit1)];
     // Written in place: a local copied in would be stored in 8-byte pieces and reloaded in
     // 16-byte ones, which stalls store forwarding.
-    TraceSegment& seg = segments.emplace_back();
+    TraceSegment& seg = segments[segment_count++];
     seg.triangle = triangle;
     seg.interval = interval;
     const bool swap = h1.time < h0.time;
@@ -226,6 +230,7 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
         add_segment(tve, hit_of(size_t(kept[k])), hit_of(size_t(kept[k + 1])));
     first = last;
   }
+  segments.resize(segment_count);
   // Number the components 0, 1, ... in the order of the segments.
   s.label.assign(hits.size(), -1);
   int components = 0;
