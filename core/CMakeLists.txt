@@ -42,6 +42,7 @@ add_library(impasto_core
   motion/coverage_composite.cpp
   motion/motion_renderer.cpp
   render/frame_merge.cpp
+  embedding/ray_field_model.cpp
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc

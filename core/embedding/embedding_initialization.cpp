@@ -6,17 +6,177 @@
 
 namespace impasto {
 
+namespace {
+
+// The field as the march sees it, recording every sample along the ray.
+class RecordingField final : public CanvasField {
+ public:
+  RecordingField(const CanvasField& field, const ViewRay& ray, std::vector<RaySample>* samples)
+      : field_(field), ray_(ray), samples_(samples) {}
+  FieldSample sample(const Vec3& x) const override {
+    const FieldSample s = field_.sample(x);
+    samples_->push_back({glm::dot(x - ray_.origin, ray_.direction), s.value,
+                         glm::dot(s.gradient, ray_.direction)});
+    return s;
+  }
+  double lipschitz_bound() const override { return field_.lipschitz_bound(); }
+  double level_set_clearance(const Vec3& x, double value, double level) const override {
+    return field_.level_set_clearance(x, value, level);
+  }
+
+ private:
+  const CanvasField& field_;
+  const ViewRay& ray_;
+  std::vector<RaySample>* samples_;
+};
+
+}  // namespace
+
 LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double level,
                           const TraceSettings& settings) {
-  const LevelSetMarch march = march_to_level(field, ray.origin, ray.direction, level, ray.t_near,
-                                             ray.t_far, settings.tolerance, settings.max_steps);
   LevelTrace trace;
+  const RecordingField recording(field, ray, &trace.samples);
+  const LevelSetMarch march = march_to_level(recording, ray.origin, ray.direction, level,
+                                             ray.t_near, ray.t_far, settings.tolerance,
+                                             settings.max_steps);
   trace.hit = march.hit;
   trace.t = march.t;
   trace.closest_t = march.closest_t;
   trace.closest_distance = march.closest_distance;
   trace.queries = march.queries;
   return trace;
+}
+
+namespace {
+
+// A ball that the level set does not enter.
+struct ClearBall {
+  Vec3 centre;
+  double radius;
+};
+
+// The parts of [ray.t_near, ray.t_far] that no ball covers, in order. Adds to *useful the
+// balls that extend the covered part in a sweep along the ray (a cover of what is covered).
+std::vector<std::pair<double, double>> uncovered_gaps(const ViewRay& ray,
+                                                      const std::vector<ClearBall>& balls,
+                                                      std::vector<ClearBall>* useful) {
+  struct Chord {
+    double start, end;
+    size_t ball;
+    bool operator<(const Chord& o) const { return start < o.start; }
+  };
+  std::vector<Chord> covered;
+  for (size_t k = 0; k < balls.size(); ++k) {
+    const ClearBall& b = balls[k];
+    const Vec3 offset = b.centre - ray.origin;
+    const double along = glm::dot(offset, ray.direction);
+    const Vec3 across = offset - along * ray.direction;
+    const double half_chord_squared = b.radius * b.radius - glm::dot(across, across);
+    if (!(half_chord_squared > 0.0)) continue;
+    const double half_chord = std::sqrt(half_chord_squared);
+    if (along + half_chord <= ray.t_near || along - half_chord >= ray.t_far) continue;
+    covered.push_back({along - half_chord, along + half_chord, k});
+  }
+  std::sort(covered.begin(), covered.end());
+  std::vector<std::pair<double, double>> gaps;
+  double t = ray.t_near;
+  for (size_t c = 0; c < covered.size() && t < ray.t_far;) {
+    if (covered[c].start > t) {
+      gaps.emplace_back(t, std::min(covered[c].start, ray.t_far));
+      t = covered[c].start;
+    }
+    // Of the chords starting by t, the one reaching farthest.
+    size_t best = c;
+    for (; c < covered.size() && covered[c].start <= t; ++c)
+      if (covered[c].end > covered[best].end) best = c;
+    if (covered[best].end > t) {
+      t = covered[best].end;
+      useful->push_back(balls[covered[best].ball]);
+    }
+  }
+  if (t < ray.t_far) gaps.emplace_back(t, ray.t_far);
+  return gaps;
+}
+
+// The closest approach of a ray that misses, from the previous ray's (whose samples include
+// two near its closest approach): a sample at the previous closest_t, then one Newton step on
+// the slope there with the previous ray's curvature (the slopes' secant of its two samples
+// nearest its closest approach), at least a tenth of the distance to the level away so that
+// the two samples give this ray's curvature in turn. Two queries.
+void closest_approach_near(const CanvasField& recording, const ViewRay& ray, double level,
+                           const LevelTrace& previous, LevelTrace* trace) {
+  const auto take = [&](double t) {
+    const FieldSample s = recording.sample(ray.at(t));
+    ++trace->queries;
+    if (std::abs(s.value - level) < trace->closest_distance)
+      trace->closest_distance = std::abs(s.value - level), trace->closest_t = t;
+    return glm::dot(s.gradient, ray.direction);
+  };
+  const double t0 = std::clamp(previous.closest_t, ray.t_near, ray.t_far);
+  const double slope = take(t0);
+  // The previous ray's two samples nearest its closest_t.
+  const std::vector<RaySample>& p = previous.samples;
+  const RaySample* a = nullptr;
+  const RaySample* b = nullptr;
+  for (const RaySample& s : p) {
+    const double d = std::abs(s.t - previous.closest_t);
+    if (!a || d < std::abs(a->t - previous.closest_t)) b = a, a = &s;
+    else if (!b || d < std::abs(b->t - previous.closest_t)) b = &s;
+  }
+  double step = 0.0;
+  if (a && b && a->t != b->t) {
+    const double curvature = (a->slope - b->slope) / (a->t - b->t);
+    if (curvature > 0.0) step = -slope / curvature;
+  }
+  const double least = 0.1 * std::max(trace->closest_distance, 1e-9 * (1.0 + std::abs(t0)));
+  if (!(std::abs(step) >= least)) step = slope > 0.0 ? -least : least;
+  const double t1 = std::clamp(t0 + step, ray.t_near, ray.t_far);
+  if (t1 != t0) take(t1);
+}
+
+}  // namespace
+
+std::vector<LevelTrace> trace_rays_to_level(const CanvasField& field,
+                                            const std::vector<ViewRay>& rays, double level,
+                                            const TraceSettings& settings) {
+  std::vector<LevelTrace> traces(rays.size());
+  std::vector<ClearBall> balls, kept;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const ViewRay& ray = rays[i];
+    LevelTrace& trace = traces[i];
+    const RecordingField recording(field, ray, &trace.samples);
+    trace.closest_distance = INFINITY;
+    trace.t = trace.closest_t = ray.t_near;
+    kept.clear();
+    const std::vector<std::pair<double, double>> gaps = uncovered_gaps(ray, balls, &kept);
+    for (const auto& [start, end] : gaps) {
+      if (trace.queries >= settings.max_steps) break;
+      const LevelSetMarch march = march_to_level(recording, ray.origin, ray.direction, level,
+                                                 start, end, settings.tolerance,
+                                                 settings.max_steps - trace.queries);
+      trace.queries += march.queries;
+      if (march.queries > 0 && march.closest_distance < trace.closest_distance)
+        trace.closest_distance = march.closest_distance, trace.closest_t = march.closest_t;
+      if (march.hit) {
+        trace.hit = true;
+        trace.t = march.t;
+        break;
+      }
+    }
+    if (trace.queries == 0) closest_approach_near(recording, ray, level, traces[i - 1], &trace);
+    if (!trace.hit) trace.t = trace.closest_t;
+    if (!std::isfinite(trace.closest_distance)) trace.closest_distance = 0.0;
+    // The balls that covered this ray stay for the next (neighbouring rays are close), with
+    // this ray's own samples'; shrunk by 1e-9 so that a ball touching the level set leaves a
+    // gap.
+    for (const RaySample& s : trace.samples) {
+      const Vec3 x = ray.at(s.t);
+      const double radius = (1.0 - 1e-9) * field.level_set_clearance(x, s.value, level);
+      if (radius > 0.0 && std::isfinite(radius)) kept.push_back({x, radius});
+    }
+    std::swap(balls, kept);
+  }
+  return traces;
 }
 
 std::vector<double> fill_missed_depths(const std::vector<LevelTrace>& traces,

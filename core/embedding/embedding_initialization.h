@@ -2,6 +2,7 @@
 // Initial depths for the embedding (thesis §3.3.5): sphere tracing to the target level set,
 // and the rules that give depths to the points whose rays miss it (off its silhouette).
 #include "canvas/canvas_field.h"
+#include "embedding/ray_field_model.h"
 #include "embedding/view_ray.h"
 
 #include <vector>
@@ -15,6 +16,7 @@ struct LevelTrace {
   double closest_t = 0.0;   // t where |f - level| was smallest along the march
   double closest_distance = 0.0;  // that smallest |f - level|, field units
   int queries = 0;          // field evaluations made
+  std::vector<RaySample> samples;  // those evaluations (t, f, ∇f · d), in the march's order
 };
 
 struct TraceSettings {
@@ -31,6 +33,22 @@ struct TraceSettings {
 // an end point whose ray misses its level (§3.3.5).
 LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double level,
                           const TraceSettings& settings);
+
+// trace_to_level for the consecutive rays of a stroke, each ray skipping what the samples of
+// the rays before it already rule out. A sample at x with field value v clears the ball of
+// radius field.level_set_clearance(x, v, level) around x of the level set (the radius sphere
+// tracing steps by); where such balls cover an interval of the next ray, that interval cannot
+// hold its first crossing, and the march runs only over the uncovered gaps, in order, stopping
+// at the first hit (so the hit is the first crossing, as trace_to_level's). Neighbouring rays
+// of a stroke are pixels apart, so a ray off the silhouette is mostly covered by its
+// predecessors' large balls (sphere tracing a miss out to t_far costs 15-60 queries), and a
+// hit's approach too. A ray covered over all of [t_near, t_far] misses: its closest approach
+// is sampled once, at the closest-approach depth of the ray before it. closest_t and
+// closest_distance of a miss therefore describe the samples made on the uncovered gaps only.
+// `rays` in stroke order; returns one trace per ray.
+std::vector<LevelTrace> trace_rays_to_level(const CanvasField& field,
+                                            const std::vector<ViewRay>& rays, double level,
+                                            const TraceSettings& settings);
 
 // Depths for every point of a stroke from its traces (§3.3.5): a hit keeps its t; a run of
 // consecutive misses next to hits at both ends gets the hits' t interpolated linearly in

@@ -33,12 +33,18 @@ double EmbeddingObjective::level_term(const Eigen::VectorXd& t, Eigen::VectorXd*
   for (int i = 0; i < n; ++i) {
     const double w = terms_.level_weight[i];
     if (w == 0.0) continue;  // inner hair points: no field query at all
-    const FieldSample s = field_.sample(rays_[i].at(t[i]));
-    ++field_queries_;
-    const double residual = s.value - terms_.level[i];
+    double value, slope;  // f(p_i) and grad f . d_i (Eq. 3.5)
+    if (model_) {
+      model_->evaluate(size_t(i), t[i], &value, &slope);
+    } else {
+      const FieldSample s = field_.sample(rays_[i].at(t[i]));
+      ++field_queries_;
+      value = s.value, slope = glm::dot(s.gradient, rays_[i].direction);
+    }
+    const double residual = value - terms_.level[i];
     energy += w * residual * residual;
     // Eq. 3.5 and the chain rule: dE_level/dt_i = 2 w_i (f(p_i) - l_i) (grad f . d_i).
-    if (gradient) (*gradient)[i] = 2.0 * w * residual * glm::dot(s.gradient, rays_[i].direction);
+    if (gradient) (*gradient)[i] = 2.0 * w * residual * slope;
   }
   return energy;
 }

@@ -17,6 +17,7 @@
 // than 1e-12 (1 + |t|) scene units has no direction and is left out of E, so E and ∇E stay
 // finite for coincident points.
 #include "canvas/canvas_field.h"
+#include "embedding/ray_field_model.h"
 #include "embedding/view_ray.h"
 
 #include <Eigen/Core>
@@ -55,11 +56,17 @@ class EmbeddingObjective {
   // Field queries made so far (one per point with w_i > 0 per level-term evaluation).
   long field_queries() const { return field_queries_; }
 
+  // With a model (one ray per point, the rays of this objective), the level term takes f and
+  // ∇f · d_i from model->evaluate instead of querying the field; nullptr: the field again.
+  // Every point with w_i > 0 needs a sample in the model. The model must outlive its use.
+  void set_field_model(const RayFieldModel* model) { model_ = model; }
+
  private:
   const CanvasField& field_;
   std::vector<ViewRay> rays_;
   ObjectiveTerms terms_;
   mutable long field_queries_ = 0;
+  const RayFieldModel* model_ = nullptr;
   mutable std::vector<Vec3> points_;  // scratch: p_0 (if any), p_1..p_n
   mutable std::vector<Vec3> point_gradient_;
 };

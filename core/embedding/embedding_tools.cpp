@@ -170,16 +170,94 @@ std::vector<double> solve_depths(const CanvasField& field, const std::vector<Str
   Solve solve(objective, std::move(t), std::move(free));
   stats->solver_iterations += solve.run(solver, &t);
   stats->field_queries += objective.field_queries();
+  stats->solve_queries += objective.field_queries();
   return t;
 }
 
-// Solves, clamps to the clipping range and writes the output stroke.
-EmbeddedStroke solve_and_emit(const CanvasField& field, const Camera& camera,
-                              const std::vector<StrokeSample>& samples, std::vector<double> t,
-                              std::vector<bool> free, ObjectiveTerms terms,
-                              const SolverSettings& solver, double width_px,
-                              EmbeddingStats* stats) {
-  t = solve_depths(field, samples, std::move(t), std::move(free), std::move(terms), solver, stats);
+// Rounds of solve_depths_on_samples at most.
+constexpr int kMaxSampleRounds = 8;
+// How far a point may move in one round, relative to the mean depth: where the model is
+// extrapolated far from its samples (a slope with no curvature yet) it is not to be trusted.
+constexpr double kSampleRoundTrust = 0.02;
+// A point closer than this to a sample of its ray (relative to the mean depth, about 1e-4 for a
+// unit proxy seen from 5 units) needs no new one: the model's error there is about half the
+// error of its curvature times the distance squared (below 1e-8 field units), far below the
+// level set tool's accuracy.
+constexpr double kSampleStepTolerance = 2e-5;
+
+// Minimises E over the free depths from `t` with the level term on the field model of
+// ray_field_model.h: the model starts from the samples of the points' traces; each round
+// minimises E on it (no field queries), the step scaled back where a point would move by more
+// than kSampleRoundTrust of the mean depth, and samples the field where a point with a level weight ended farther than
+// kSampleStepTolerance from its samples. It stops when no point did (there model and field
+// agree) or after kMaxSampleRounds rounds. A field query per point and round instead of one
+// per point and L-BFGS evaluation.
+std::vector<double> solve_depths_on_samples(const CanvasField& field,
+                                            const std::vector<StrokeSample>& samples,
+                                            std::vector<double> t, const std::vector<bool>& free,
+                                            const ObjectiveTerms& terms,
+                                            const SolverSettings& solver, EmbeddingStats* stats) {
+  // Only the window from two points before the first free point to two after the last enters
+  // the solve: the angles (and lengths) of fixed points farther out are constants of E.
+  const size_t n = samples.size();
+  const auto first_free = std::find(free.begin(), free.end(), true);
+  if (first_free == free.end()) return t;
+  const size_t last_free = n - 1 - size_t(std::find(free.rbegin(), free.rend(), true) - free.rbegin());
+  const size_t lo = size_t(first_free - free.begin()) >= 2 ? size_t(first_free - free.begin()) - 2 : 0;
+  const size_t hi = std::min(last_free + 2, n - 1);
+  const size_t m = hi - lo + 1;
+  std::vector<ViewRay> rays;
+  rays.reserve(m);
+  RayFieldModel model(m);
+  ObjectiveTerms window_terms;
+  window_terms.angle_weight = terms.angle_weight;
+  window_terms.length_weight = terms.length_weight;
+  if (lo == 0) window_terms.fixed_first = terms.fixed_first;
+  std::vector<double> window_t(t.begin() + long(lo), t.begin() + long(hi) + 1);
+  const std::vector<bool> window_free(free.begin() + long(lo), free.begin() + long(hi) + 1);
+  long queries = 0;
+  std::vector<size_t> modelled;  // points with a level weight
+  for (size_t k = 0; k < m; ++k) {
+    const size_t i = lo + k;
+    rays.push_back(samples[i].ray);
+    window_terms.level_weight.push_back(terms.level_weight[i]);
+    window_terms.level.push_back(terms.level[i]);
+    if (terms.level_weight[i] == 0.0) continue;
+    modelled.push_back(k);
+    for (const RaySample& s : samples[i].trace.samples) model.add(k, s);
+    if (model.sample_count(k) == 0) model.sample(field, k, rays[k], window_t[k]), ++queries;
+  }
+  EmbeddingObjective objective(field, rays, std::move(window_terms));
+  objective.set_field_model(&model);
+  double distance = 0.0;
+  for (double ti : window_t) distance += std::abs(ti) / double(m);
+  const double step_tolerance = kSampleStepTolerance * std::max(distance, 1e-150);
+  const double trust = kSampleRoundTrust * distance;
+  for (int round = 0; round < kMaxSampleRounds; ++round) {
+    Solve solve(objective, window_t, window_free);
+    const std::vector<double> before = window_t;
+    stats->solver_iterations += solve.run(solver, &window_t);
+    // Farther than `trust`: the whole step is scaled back (so that it stays smooth).
+    double largest = 0.0;
+    for (size_t k = 0; k < m; ++k) largest = std::max(largest, std::abs(window_t[k] - before[k]));
+    if (largest > trust)
+      for (size_t k = 0; k < m; ++k)
+        window_t[k] = before[k] + (trust / largest) * (window_t[k] - before[k]);
+    bool sampled = false;
+    for (size_t k : modelled)
+      if (window_free[k] && model.distance_to_sample(k, window_t[k]) > step_tolerance)
+        model.sample(field, k, rays[k], window_t[k]), ++queries, sampled = true;
+    if (!sampled) break;
+  }
+  std::copy(window_t.begin(), window_t.end(), t.begin() + long(lo));
+  stats->field_queries += queries;
+  stats->solve_queries += queries;
+  return t;
+}
+
+// Writes the output stroke from the solved depths, clamped to the clipping range.
+EmbeddedStroke emit(const Camera& camera, const std::vector<StrokeSample>& samples,
+                    const std::vector<double>& t, double width_px) {
 
   EmbeddedStroke out;
   const size_t n = samples.size();
@@ -199,13 +277,23 @@ EmbeddedStroke solve_and_emit(const CanvasField& field, const Camera& camera,
   return out;
 }
 
+// Solves (solve_depths), clamps to the clipping range and writes the output stroke.
+EmbeddedStroke solve_and_emit(const CanvasField& field, const Camera& camera,
+                              const std::vector<StrokeSample>& samples, std::vector<double> t,
+                              std::vector<bool> free, ObjectiveTerms terms,
+                              const SolverSettings& solver, double width_px,
+                              EmbeddingStats* stats) {
+  t = solve_depths(field, samples, std::move(t), std::move(free), std::move(terms), solver, stats);
+  return emit(camera, samples, t, width_px);
+}
+
 // The temporary point p_0 of the hair (along -∇f) and feather (tangential, largest angle to
 // p_1 -> p_N) tools, at the distance of one mean segment from p_1.
 Vec3 prepended_point(const CanvasField& field, const Vec3& first, const Vec3& last,
                      const Vec3& view_direction, int point_count, bool feather,
                      EmbeddingStats* stats) {
   Vec3 normal = field.sample(first).gradient;
-  ++stats->field_queries;
+  ++stats->field_queries, ++stats->trace_queries;
   const double normal_length = glm::length(normal);
   normal = normal_length > 0.0 ? normal / normal_length : -view_direction;
   double spacing = glm::length(last - first) / std::max(point_count - 1, 1);
@@ -285,11 +373,12 @@ EmbeddingResult embed_cross_level(const CanvasField& field, const Camera& camera
 
   // §3.3.5: only the end points are traced, to their levels (or their closest approach).
   samples[0].trace = trace_to_level(field, samples[0].ray, tool.level_start, tool.trace);
-  result.stats.field_queries += samples[0].trace.queries;
+  result.stats.trace_queries += samples[0].trace.queries;
   if (n > 1) {
     samples[n - 1].trace = trace_to_level(field, samples[n - 1].ray, tool.level_end, tool.trace);
-    result.stats.field_queries += samples[n - 1].trace.queries;
+    result.stats.trace_queries += samples[n - 1].trace.queries;
   }
+  result.stats.field_queries += result.stats.trace_queries;
   // Inner points: t interpolated linearly (in 2D arc length) between the ends.
   std::vector<double> arc(n, 0.0);
   for (int i = 1; i < n; ++i) arc[i] = arc[i - 1] + glm::length(samples[i].pixel - samples[i - 1].pixel);
@@ -356,16 +445,25 @@ EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
 
   // §3.3.5: sphere tracing to the stroke's level (per-point offsets act in the solve only, so
   // that the refinement sees the level set and not the noise).
-  for (StrokeSample& s : samples) {
-    s.trace = trace_to_level(field, s.ray, stroke_level, tool.trace);
-    result.stats.field_queries += s.trace.queries;
+  {
+    std::vector<ViewRay> rays;
+    rays.reserve(samples.size());
+    for (const StrokeSample& s : samples) rays.push_back(s.ray);
+    std::vector<LevelTrace> traces = trace_rays_to_level(field, rays, stroke_level, tool.trace);
+    for (size_t i = 0; i < samples.size(); ++i) {
+      samples[i].trace = std::move(traces[i]);
+      result.stats.trace_queries += samples[i].trace.queries;
+    }
   }
+  result.stats.field_queries += result.stats.trace_queries;
   std::vector<std::vector<StrokeSample>> pieces;
-  if (tool.refine)
+  if (tool.refine) {
     pieces = refine_stroke(field, camera, std::move(samples), stroke_level, tool.trace,
-                           tool.refinement, &result.stats.field_queries);
-  else
+                           tool.refinement, &result.stats.refinement_queries);
+    result.stats.field_queries += result.stats.refinement_queries;
+  } else {
     pieces.push_back(std::move(samples));
+  }
 
   uint64_t point_number = 0;  // counts output points across pieces for the per-point offsets
   for (const std::vector<StrokeSample>& piece : pieces) {
@@ -393,9 +491,10 @@ EmbeddingResult embed_level_set(const CanvasField& field, const Camera& camera,
       for (size_t i = 0; i < n; ++i)
         if (from_miss[i] > tool.silhouette_margin) free[i] = false, terms.level_weight[i] = 0.0;
     }
-    result.strokes.push_back(solve_and_emit(field, camera, piece, initial_depths(piece),
-                                            std::move(free), std::move(terms), solver,
-                                            stroke.width_px, &result.stats));
+    const std::vector<double> t = solve_depths_on_samples(field, piece, initial_depths(piece),
+                                                          free, terms, solver,
+                                                          &result.stats);
+    result.strokes.push_back(emit(camera, piece, t, stroke.width_px));
   }
   return result;
 }

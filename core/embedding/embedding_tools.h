@@ -40,6 +40,12 @@ struct EmbeddedStroke {
 
 struct EmbeddingStats {
   long field_queries = 0;    // sample() calls: tracing, refinement and optimisation
+  // The part of field_queries made by each phase: sphere tracing the painted points (and the
+  // cross-level tools' prepended point), refinement (tracing the inserted points and
+  // converging inner-silhouette bridges), and the solve.
+  long trace_queries = 0;
+  long refinement_queries = 0;
+  long solve_queries = 0;
   int solver_iterations = 0; // L-BFGS iterations, summed over the output strokes
 };
 
@@ -85,12 +91,16 @@ struct LevelSetTool {
   // Negative: always solve for every point. Per-point offsets always solve for every point.
   int silhouette_margin = 12;
   // The relative-decrease stop of `solver` for a piece with a run of 8 or more points off the
-  // silhouette (when larger than solver.relative_decrease). There E_level keeps the irreducible residuals
-  // (f - l)² of the points' closest approaches and the angle term is quartic near straight: E
-  // is flat, and beyond about 1e-5 the iterations only straighten the curve by a few degrees
-  // (and cost the most field queries of any stroke: every off-silhouette point is queried per
-  // iteration). The points inside the silhouette converge long before.
-  double off_silhouette_relative_decrease = 1e-5;
+  // silhouette (when larger than solver.relative_decrease), in each round of the sampled solve
+  // (see below). There E_level keeps the irreducible residuals (f - l)² of the points' closest
+  // approaches and the angle term is quartic near straight: E is flat, and beyond about 1e-6
+  // the iterations only straighten the curve by a degree or so. (1e-5, enough when every
+  // iteration saw the field, stops each round after a few iterations: on a 30k-triangle
+  // proxy the strokes kept corners of up to 19° where the field's facets meet.)
+  double off_silhouette_relative_decrease = 1e-6;
+  // The solve samples the field only where the points move to (ray_field_model.h): rounds of
+  // L-BFGS on a model of f along each ray, each round followed by a field query per point that
+  // moved (points already within about 1e-3 of the view distance of a sample need none).
   bool refine = true;
   RefinementSettings refinement;
   TraceSettings trace;

@@ -1,13 +1,17 @@
 // scripts/bench embedding_tools: the level set, hair and feather tools (thesis §3.3.3) on
 // 200-point strokes, one core. Goal: <= 2 ms per stroke with the proxy's mesh distance.
-// Two fields: the analytic sphere (a few ns per query) and the same sphere at about 0.5 us per
-// query (a union with 62 concentric inner spheres that never win the minimum), the cost the
-// Embree mesh distance had on this machine (METHODS.md: 750k queries/s). Prints "name: value"
-// lines: medians over 40 strokes of each kind, and the mean field queries per stroke to scale
-// to other query costs.
+// Three fields: the analytic sphere (tens of ns per query), the same sphere at about 0.3 us per
+// query (suffix _mesh_cost: a union with 62 concentric inner spheres that never win the
+// minimum, the cost the Embree mesh distance had on this machine, METHODS.md), and the real
+// proxy distance (suffix _mesh: ProxySignedDistance of a 30k-triangle geodesic sphere inscribed
+// in the unit sphere, Table 3.1's largest proxy). Prints "name: value" lines: medians over 40
+// strokes of each kind, and the mean field queries per stroke (in all and by phase) to scale to
+// other query costs.
+#include "canvas/proxy_distance.h"
 #include "embedding/analytic_fields.h"
 #include "embedding/embedding_tools.h"
 #include "median_seconds.h"
+#include "../core/canvas/test_meshes.h"
 #include "../core/embedding/stroke_turning.h"
 
 #include <algorithm>
@@ -53,19 +57,29 @@ PaintedStroke wavy_stroke(std::mt19937& rng, const Vec2& start, double angle, do
 struct Measured {
   double median_ms;
   double queries;
+  double trace_queries, refinement_queries, solve_queries;  // means per stroke, by phase
+  double iterations;                                         // mean L-BFGS iterations
 };
 
 Measured measure(const std::vector<PaintedStroke>& strokes,
                  const std::function<EmbeddingResult(const PaintedStroke&)>& embed) {
   std::vector<double> ms;
-  double queries = 0.0;
+  Measured m{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (const PaintedStroke& s : strokes) {
-    long q = 0;
-    ms.push_back(1e3 * bench::median_seconds(3, [&] { q = embed(s).stats.field_queries; }));
-    queries += double(q);
+    EmbeddingStats stats;
+    ms.push_back(1e3 * bench::median_seconds(3, [&] { stats = embed(s).stats; }));
+    m.queries += double(stats.field_queries);
+    m.trace_queries += double(stats.trace_queries);
+    m.refinement_queries += double(stats.refinement_queries);
+    m.solve_queries += double(stats.solve_queries);
+    m.iterations += double(stats.solver_iterations);
   }
   std::sort(ms.begin(), ms.end());
-  return {ms[ms.size() / 2], queries / double(strokes.size())};
+  m.median_ms = ms[ms.size() / 2];
+  const double count = double(strokes.size());
+  m.queries /= count, m.trace_queries /= count, m.refinement_queries /= count;
+  m.solve_queries /= count, m.iterations /= count;
+  return m;
 }
 
 }  // namespace
@@ -76,6 +90,7 @@ int main() {
   std::vector<SphereField> layers{sphere};
   for (int k = 0; k < 62; ++k) layers.emplace_back(Vec3(0.0), 0.01 + 0.01 * k);
   const SphereUnionField costly(layers);
+  const ProxySignedDistance mesh(test::geodesic_sphere(39, 1.0, 0.0).mesh());  // 30420 triangles
 
   // Field query cost, measured.
   double sink = 0.0;
@@ -103,13 +118,16 @@ int main() {
   cross.level_start = 0.0;
   cross.level_end = 0.3;
 
-  const struct { const char* suffix; const CanvasField* field; } fields[] = {{"", &sphere}, {"_mesh_cost", &costly}};
+  const struct { const char* suffix; const CanvasField* field; } fields[] = {{"", &sphere}, {"_mesh_cost", &costly}, {"_mesh", &mesh}};
   for (const auto& [suffix, field] : fields) {
     const std::string s = suffix;
     std::printf("field%s_query_ns: %.1f\n", suffix, query_ns(*field));
     const auto report = [&](const std::string& name, const Measured& m) {
       std::printf("%s%s_ms: %.3f\n", name.c_str(), s.c_str(), m.median_ms);
       std::printf("%s%s_queries: %.0f\n", name.c_str(), s.c_str(), m.queries);
+      std::printf("%s%s_queries_trace_refine_solve: %.0f %.0f %.0f\n", name.c_str(), s.c_str(),
+                  m.trace_queries, m.refinement_queries, m.solve_queries);
+      std::printf("%s%s_iterations: %.1f\n", name.c_str(), s.c_str(), m.iterations);
     };
     report("embed_level_set", measure(inside, [&](const PaintedStroke& p) { return embed_level_set(*field, camera, p, {}); }));
     report("embed_level_set_leaving", measure(leaving, [&](const PaintedStroke& p) { return embed_level_set(*field, camera, p, {}); }));

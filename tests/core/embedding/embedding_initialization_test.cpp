@@ -148,6 +148,53 @@ TEST(LevelTraceInit, SculptedMeshProxyIsReachedWithoutCrossingTheLevelSet) {
   EXPECT_EQ(hits, 120);
 }
 
+// The rays of a stroke traced together (each skipping what its predecessors' clearance balls
+// cover) find what each traced alone finds: the same hits, at the first crossing. A small
+// sphere in front of a large one, strokes across both and off both silhouettes: a ray that
+// passes the front sphere's outline must still find the front sphere where it crosses it, and
+// the back one behind where it does not.
+TEST(LevelTraceInit, StrokeRaysTracedTogetherFindTheSameFirstCrossings) {
+  const SphereField front(Vec3(-0.3, 0.1, 1.5), 0.4), back(Vec3(0.3, 0.0, -1.0), 1.2);
+  const SphereUnionField field({front, back});
+  const Camera camera = test::camera_at(Vec3(0, 0, 5), 320, 240);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long together_queries = 0, alone_queries = 0;
+  for (int stroke = 0; stroke < 12; ++stroke) {
+    const Vec2 a(320.0 * u(rng), 240.0 * u(rng)), b(320.0 * u(rng), 240.0 * u(rng));
+    std::vector<ViewRay> rays;
+    for (int i = 0; i < 150; ++i) rays.push_back(view_ray(camera, a + (i / 149.0) * (b - a)));
+    for (double level : {0.0, 0.1}) {
+      const std::vector<LevelTrace> together = trace_rays_to_level(field, rays, level, {});
+      ASSERT_EQ(together.size(), rays.size());
+      for (size_t i = 0; i < rays.size(); ++i) {
+        const LevelTrace alone = trace_to_level(field, rays[i], level, {});
+        together_queries += together[i].queries, alone_queries += alone.queries;
+        EXPECT_EQ(together[i].queries, int(together[i].samples.size()));
+        // Rays that graze an outline can run out of steps either way; elsewhere the answers
+        // agree.
+        if (alone.hit && alone.queries < TraceSettings().max_steps / 2) {
+          ASSERT_TRUE(together[i].hit) << "stroke " << stroke << " ray " << i;
+          // The same crossing (|f - l| <= 1e-6 leaves 1e-5 along a ray at a grazing angle).
+          EXPECT_NEAR(together[i].t, alone.t, 1e-3) << "stroke " << stroke << " ray " << i;
+        }
+        if (together[i].hit) {
+          EXPECT_LE(std::abs(field.value(rays[i].at(together[i].t)) - level), TraceSettings().tolerance);
+        }
+        if (!alone.hit && alone.closest_distance > 1e-2) {
+          EXPECT_FALSE(together[i].hit) << "stroke " << stroke << " ray " << i;
+          // The closest approach is one the ray's samples saw (near a local minimum of
+          // |f - l| along it, not always the global one).
+          EXPECT_NEAR(std::abs(field.value(rays[i].at(together[i].closest_t)) - level),
+                      together[i].closest_distance, 1e-12);
+          EXPECT_EQ(together[i].t, together[i].closest_t);
+        }
+      }
+    }
+  }
+  EXPECT_LT(together_queries, alone_queries / 2);
+}
+
 TEST(LevelTraceInit, MissedRunsCopyOrInterpolateTheirNeighbours) {
   const std::vector<double> arc{0, 1, 2, 3, 5, 6, 7};
   // misses at 0-1 (one hit neighbour: copy), 3-4 (between hits 2 and 5: linear in arc), 6 (copy)

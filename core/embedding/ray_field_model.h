@@ -1,0 +1,48 @@
+#pragma once
+// The field along the view rays of a stroke as a model built from samples, for the level set
+// tool's solve (thesis §3.3.2). The level term of Eq. 3.2 is separable: its i-th summand
+// depends on t_i alone, through the 1D function f_i(t) = f(o_i + t d_i), whose derivative is
+// ∇f · d_i (Eq. 3.5). So E can be minimised over local models of the f_i, the field queried
+// only where the minimiser moved the points to, and the models refitted there: at a point where
+// every model was just sampled, model and field agree in value and slope, so a minimiser of the
+// model objective that stays there is a stationary point of E itself.
+#include "canvas/canvas_field.h"
+#include "embedding/view_ray.h"
+
+#include <vector>
+
+namespace impasto {
+
+// One evaluation of the field along a ray.
+struct RaySample {
+  double t = 0.0;      // ray parameter
+  double value = 0.0;  // f(o + t d)
+  double slope = 0.0;  // ∇f · d, the derivative of f along the ray (Eq. 3.5)
+};
+
+class RayFieldModel {
+ public:
+  explicit RayFieldModel(size_t ray_count) : samples_(ray_count) {}
+
+  // Adds a sample of ray i (kept sorted by t; non-finite values are ignored).
+  void add(size_t ray, const RaySample& sample);
+  // Queries the field at o + t d of `ray` and adds the sample.
+  void sample(const CanvasField& field, size_t index, const ViewRay& ray, double t);
+
+  size_t sample_count(size_t ray) const { return samples_[ray].size(); }
+  // |t - the nearest sample's t| on ray i (infinite without samples).
+  double distance_to_sample(size_t ray, double t) const;
+
+  // The model of f_i at t and its derivative: the quadratic through the nearest sample k (in
+  // t) with its value and slope, of curvature the slopes' secant between k and the next
+  // nearest sample (clamped to >= 0: across the silhouette f_i is convex along the ray, and a
+  // concave model would send a point off along its ray), or of the nearest ray within 8 that has
+  // two samples when ray i has one (else 0). Exact (value and slope) at every sample. Requires a sample.
+  void evaluate(size_t ray, double t, double* value, double* slope) const;
+
+ private:
+  double curvature(size_t ray, size_t nearest) const;  // < 0: not known from this ray
+  std::vector<std::vector<RaySample>> samples_;
+};
+
+}  // namespace impasto
