@@ -49,12 +49,6 @@ LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double l
 
 namespace {
 
-// A ball that the level set does not enter.
-struct ClearBall {
-  Vec3 centre;
-  double radius;
-};
-
 // The parts of [ray.t_near, ray.t_far] that no ball covers, in order. Adds to *useful the
 // balls that extend the covered part in a sweep along the ray (a cover of what is covered).
 std::vector<std::pair<double, double>> uncovered_gaps(const ViewRay& ray,
@@ -136,45 +130,52 @@ void closest_approach_near(const CanvasField& recording, const ViewRay& ray, dou
 
 }  // namespace
 
+LevelTrace trace_to_level_near(const CanvasField& field, const ViewRay& ray, double level,
+                               const TraceSettings& settings,
+                               const std::vector<const LevelTrace*>& neighbours) {
+  LevelTrace trace;
+  const RecordingField recording(field, ray, &trace.samples);
+  trace.closest_distance = INFINITY;
+  trace.t = trace.closest_t = ray.t_near;
+  std::vector<ClearBall> balls;
+  for (const LevelTrace* n : neighbours) balls.insert(balls.end(), n->clear_balls.begin(), n->clear_balls.end());
+  const std::vector<std::pair<double, double>> gaps = uncovered_gaps(ray, balls, &trace.clear_balls);
+  for (const auto& [start, end] : gaps) {
+    if (trace.queries >= settings.max_steps) break;
+    const LevelSetMarch march = march_to_level(recording, ray.origin, ray.direction, level,
+                                               start, end, settings.tolerance,
+                                               settings.max_steps - trace.queries);
+    trace.queries += march.queries;
+    if (march.queries > 0 && march.closest_distance < trace.closest_distance)
+      trace.closest_distance = march.closest_distance, trace.closest_t = march.closest_t;
+    if (march.hit) {
+      trace.hit = true;
+      trace.t = march.t;
+      break;
+    }
+  }
+  if (trace.queries == 0) closest_approach_near(recording, ray, level, *neighbours.front(), &trace);
+  if (!trace.hit) trace.t = trace.closest_t;
+  if (!std::isfinite(trace.closest_distance)) trace.closest_distance = 0.0;
+  // This ray's own samples' balls join those that covered it; shrunk by 1e-9 so that a ball
+  // touching the level set leaves a gap.
+  for (const RaySample& s : trace.samples) {
+    const Vec3 x = ray.at(s.t);
+    const double radius = (1.0 - 1e-9) * field.level_set_clearance(x, s.value, level);
+    if (radius > 0.0 && std::isfinite(radius)) trace.clear_balls.push_back({x, radius});
+  }
+  return trace;
+}
+
 std::vector<LevelTrace> trace_rays_to_level(const CanvasField& field,
                                             const std::vector<ViewRay>& rays, double level,
                                             const TraceSettings& settings) {
-  std::vector<LevelTrace> traces(rays.size());
-  std::vector<ClearBall> balls, kept;
+  std::vector<LevelTrace> traces;
+  traces.reserve(rays.size());
   for (size_t i = 0; i < rays.size(); ++i) {
-    const ViewRay& ray = rays[i];
-    LevelTrace& trace = traces[i];
-    const RecordingField recording(field, ray, &trace.samples);
-    trace.closest_distance = INFINITY;
-    trace.t = trace.closest_t = ray.t_near;
-    kept.clear();
-    const std::vector<std::pair<double, double>> gaps = uncovered_gaps(ray, balls, &kept);
-    for (const auto& [start, end] : gaps) {
-      if (trace.queries >= settings.max_steps) break;
-      const LevelSetMarch march = march_to_level(recording, ray.origin, ray.direction, level,
-                                                 start, end, settings.tolerance,
-                                                 settings.max_steps - trace.queries);
-      trace.queries += march.queries;
-      if (march.queries > 0 && march.closest_distance < trace.closest_distance)
-        trace.closest_distance = march.closest_distance, trace.closest_t = march.closest_t;
-      if (march.hit) {
-        trace.hit = true;
-        trace.t = march.t;
-        break;
-      }
-    }
-    if (trace.queries == 0) closest_approach_near(recording, ray, level, traces[i - 1], &trace);
-    if (!trace.hit) trace.t = trace.closest_t;
-    if (!std::isfinite(trace.closest_distance)) trace.closest_distance = 0.0;
-    // The balls that covered this ray stay for the next (neighbouring rays are close), with
-    // this ray's own samples'; shrunk by 1e-9 so that a ball touching the level set leaves a
-    // gap.
-    for (const RaySample& s : trace.samples) {
-      const Vec3 x = ray.at(s.t);
-      const double radius = (1.0 - 1e-9) * field.level_set_clearance(x, s.value, level);
-      if (radius > 0.0 && std::isfinite(radius)) kept.push_back({x, radius});
-    }
-    std::swap(balls, kept);
+    std::vector<const LevelTrace*> previous;
+    if (i > 0) previous.push_back(&traces[i - 1]);
+    traces.push_back(trace_to_level_near(field, rays[i], level, settings, previous));
   }
   return traces;
 }

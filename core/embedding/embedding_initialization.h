@@ -9,6 +9,12 @@
 
 namespace impasto {
 
+// A ball that the level set does not enter (sphere tracing's step around a sample).
+struct ClearBall {
+  Vec3 centre;    // world space
+  double radius;  // scene units
+};
+
 // Where a ray met the level set, or how close it came.
 struct LevelTrace {
   bool hit = false;         // the ray reached the level set within its [t_near, t_far]
@@ -17,6 +23,9 @@ struct LevelTrace {
   double closest_distance = 0.0;  // that smallest |f - level|, field units
   int queries = 0;          // field evaluations made
   std::vector<RaySample> samples;  // those evaluations (t, f, ∇f · d), in the march's order
+  // trace_to_level_near: the balls around this ray's samples and those of its neighbours that
+  // covered parts of it, for the traces of rays next to it. Empty from trace_to_level.
+  std::vector<ClearBall> clear_balls;
 };
 
 struct TraceSettings {
@@ -49,6 +58,13 @@ LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double l
 std::vector<LevelTrace> trace_rays_to_level(const CanvasField& field,
                                             const std::vector<ViewRay>& rays, double level,
                                             const TraceSettings& settings);
+
+// One ray of trace_rays_to_level: traced over what the clear_balls of `neighbours` (traces
+// of nearby rays, made by this function; may be empty) leave uncovered. A ray covered all
+// along samples its closest approach near the first neighbour's (which must then exist).
+LevelTrace trace_to_level_near(const CanvasField& field, const ViewRay& ray, double level,
+                               const TraceSettings& settings,
+                               const std::vector<const LevelTrace*>& neighbours);
 
 // Depths for every point of a stroke from its traces (§3.3.5): a hit keeps its t; a run of
 // consecutive misses next to hits at both ends gets the hits' t interpolated linearly in

@@ -49,9 +49,12 @@ struct Refiner {
   const RefinementSettings& settings;
   long* queries;
 
-  StrokeSample sample_at(const Vec2& pixel, double pressure) const {
+  // A new point between the samples a and b on screen, traced over what their traces'
+  // clearance balls leave uncovered (trace_to_level_near).
+  StrokeSample sample_at(const Vec2& pixel, double pressure, const StrokeSample& a,
+                         const StrokeSample& b) const {
     StrokeSample s{pixel, pressure, view_ray(camera, pixel), {}};
-    s.trace = trace_to_level(field, s.ray, level, trace);
+    s.trace = trace_to_level_near(field, s.ray, level, trace, {&a.trace, &b.trace});
     *queries += s.trace.queries;
     return s;
   }
@@ -80,7 +83,7 @@ struct Refiner {
   // grazes the near surface and runs out of steps belongs to the near side.
   std::pair<StrokeSample, StrokeSample> converge_bridge(StrokeSample a, StrokeSample b) const {
     for (int step = 0; step < 60 && glm::length(b.pixel - a.pixel) >= settings.min_split_px; ++step) {
-      const StrokeSample m = sample_at(0.5 * (a.pixel + b.pixel), 0.5 * (a.pressure + b.pressure));
+      const StrokeSample m = sample_at(0.5 * (a.pixel + b.pixel), 0.5 * (a.pressure + b.pressure), a, b);
       const Vec3 pm = m.ray.at(m.trace.t);
       const double to_a = glm::length(pm - a.ray.at(a.trace.t));
       const double to_b = glm::length(b.ray.at(b.trace.t) - pm);
@@ -130,7 +133,8 @@ void refine_piece(const Refiner& refiner, std::vector<StrokeSample> piece, size_
       refined.push_back(piece[i]);
       if (next < split.size() && split[next] == i) {
         const Vec2 p = four_point_midpoint(pixel(i - 1), pixel(i), pixel(i + 1), pixel(i + 2));
-        refined.push_back(refiner.sample_at(p, 0.5 * (piece[i].pressure + piece[i + 1].pressure)));
+        refined.push_back(refiner.sample_at(p, 0.5 * (piece[i].pressure + piece[i + 1].pressure),
+                                            piece[i], piece[i + 1]));
         inserted.push_back(int(refined.size()) - 1);
         ++next;
       }
