@@ -105,7 +105,7 @@ double EmbeddingObjective::length_term(const Eigen::VectorXd& t, Eigen::VectorXd
 
 double EmbeddingObjective::operator()(const Eigen::VectorXd& t, Eigen::VectorXd& gradient) const {
   gradient.setZero(point_count());
-  Eigen::VectorXd term_gradient;
+  Eigen::VectorXd& term_gradient = term_gradient_;
   double energy = level_term(t, &term_gradient);
   gradient += term_gradient;
   if (terms_.angle_weight > 0.0) {

@@ -69,6 +69,7 @@ class EmbeddingObjective {
   const RayFieldModel* model_ = nullptr;
   mutable std::vector<Vec3> points_;  // scratch: p_0 (if any), p_1..p_n
   mutable std::vector<Vec3> point_gradient_;
+  mutable Eigen::VectorXd term_gradient_;  // scratch of operator()
 };
 
 }  // namespace impasto

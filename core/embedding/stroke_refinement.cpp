@@ -33,7 +33,13 @@ std::vector<double> initial_depths(const std::vector<StrokeSample>& samples) {
   double length = 0.0;
   for (size_t i = 0; i < samples.size(); ++i) {
     if (i > 0) length += glm::length(samples[i].pixel - samples[i - 1].pixel);
-    traces.push_back(samples[i].trace);
+    // The fields fill_missed_depths reads (not the samples and balls: this runs every pass).
+    LevelTrace trace;
+    trace.hit = samples[i].trace.hit;
+    trace.t = samples[i].trace.t;
+    trace.closest_t = samples[i].trace.closest_t;
+    trace.closest_distance = samples[i].trace.closest_distance;
+    traces.push_back(trace);
     arc.push_back(length);
   }
   return fill_missed_depths(traces, arc);
