@@ -179,11 +179,17 @@ constexpr int kMaxSampleRounds = 8;
 // How far a point may move in one round, relative to the mean depth: where the model is
 // extrapolated far from its samples (a slope with no curvature yet) it is not to be trusted.
 constexpr double kSampleRoundTrust = 0.02;
-// A point closer than this to a sample of its ray (relative to the mean depth, about 1e-4 for a
-// unit proxy seen from 5 units) needs no new one: the model's error there is about half the
-// error of its curvature times the distance squared (below 1e-8 field units), far below the
-// level set tool's accuracy.
+// A point whose ray hits the level set and that is closer than this to a sample of its ray
+// (relative to the mean depth, about 1e-4 for a unit proxy seen from 5 units) needs no new
+// one: the model's error there is about half the error of its curvature times the distance
+// squared, far below the level set tool's accuracy even where an edge of a mesh proxy, close
+// by, makes f curve sharply along the ray.
 constexpr double kSampleStepTolerance = 2e-5;
+// The same for a point whose ray misses it (off the silhouette): there f changes slowly along
+// the ray, its level term only bends the stroke towards the closest approach, and E is flat;
+// as fine a tolerance as for the hits only adds rounds that move the points by a hair (the
+// largest turning angles of the benchmark's leaving strokes stay within 0.1° of it).
+constexpr double kMissSampleStepTolerance = 5e-4;
 
 // Minimises E over the free depths from `t` with the level term on the field model of
 // ray_field_model.h: the model starts from the samples of the points' traces; each round
@@ -231,7 +237,8 @@ std::vector<double> solve_depths_on_samples(const CanvasField& field,
   objective.set_field_model(&model);
   double distance = 0.0;
   for (double ti : window_t) distance += std::abs(ti) / double(m);
-  const double step_tolerance = kSampleStepTolerance * std::max(distance, 1e-150);
+  const double hit_tolerance = kSampleStepTolerance * std::max(distance, 1e-150);
+  const double miss_tolerance = kMissSampleStepTolerance * std::max(distance, 1e-150);
   const double trust = kSampleRoundTrust * distance;
   for (int round = 0; round < kMaxSampleRounds; ++round) {
     Solve solve(objective, window_t, window_free);
@@ -245,7 +252,8 @@ std::vector<double> solve_depths_on_samples(const CanvasField& field,
         window_t[k] = before[k] + (trust / largest) * (window_t[k] - before[k]);
     bool sampled = false;
     for (size_t k : modelled)
-      if (window_free[k] && model.distance_to_sample(k, window_t[k]) > step_tolerance)
+      if (window_free[k] && model.distance_to_sample(k, window_t[k]) >
+                                (samples[lo + k].trace.hit ? hit_tolerance : miss_tolerance))
         model.sample(field, k, rays[k], window_t[k]), ++queries, sampled = true;
     if (!sampled) break;
   }

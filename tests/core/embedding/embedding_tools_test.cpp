@@ -137,6 +137,35 @@ TEST(LevelSetTool, StrokeLeavingTheSilhouetteHasNoCorner) {
   EXPECT_GT(test::largest_turn(bare.strokes[0].position), test::largest_turn(p));
 }
 
+// The same on a faceted proxy (the solve samples the field only where the points move to,
+// from a model of f along each ray; a mesh's f curves sharply near its edges): strokes out of
+// the silhouette in several directions, some wavy, have no corner, their points inside the
+// silhouette stay on the level, and each point is queried at most a few times in the solve.
+TEST(LevelSetTool, StrokesLeavingAMeshSilhouetteHaveNoCorner) {
+  const ProxySignedDistance proxy(test::geodesic_sphere(24, 1.0, 0.0).mesh());
+  const Camera camera = front_camera();
+  const Vec2 centre = camera.project(Vec3(0.0)).pixel;
+  for (int k = 0; k < 6; ++k) {
+    const double angle = 1.1 * k;
+    const Vec2 direction(std::cos(angle), std::sin(angle));
+    // From 30 px off the centre to 40 px past the outline (about 90 px from the centre).
+    const PaintedStroke stroke = painted_line(centre + 30.0 * direction, centre + 130.0 * direction,
+                                              100, k % 2 == 0 ? 0.0 : 8.0);
+    SCOPED_TRACE("stroke " + std::to_string(k));
+    const EmbeddingResult result = embed_level_set(proxy, camera, stroke, {});
+    ASSERT_EQ(result.strokes.size(), 1u);
+    expect_projects_back(camera, result, stroke.width_px);
+    const EmbeddedStroke& s = result.strokes[0];
+    EXPECT_LT(test::largest_turn(s.position), 15.0 * kPi / 180.0);
+    for (size_t i = 0; i < s.position.size(); ++i) {
+      if (glm::length(s.reference_screen[i] - centre) < 80.0) {
+        EXPECT_LE(std::abs(proxy.value(s.position[i])), 1e-3) << "point " << i;
+      }
+    }
+    EXPECT_LE(result.stats.solve_queries, 8 * long(s.position.size()));
+  }
+}
+
 TEST(LevelSetTool, RefinementInsertsPointsOnSteepParts) {
   const SphereField sphere(Vec3(0.0), 1.0);
   const Camera camera = front_camera();
