@@ -49,34 +49,35 @@ LevelTrace trace_to_level(const CanvasField& field, const ViewRay& ray, double l
 
 namespace {
 
-// The parts of [ray.t_near, ray.t_far] that no ball covers, in order. Adds to *useful the
-// balls that extend the covered part in a sweep along the ray (a cover of what is covered).
-std::vector<std::pair<double, double>> uncovered_gaps(const ViewRay& ray,
-                                                      const std::vector<ClearBall>& balls,
-                                                      std::vector<ClearBall>* useful) {
+// The parts of [ray.t_near, ray.t_far] that no ball of `neighbours`' clear_balls covers, in
+// order, into *gaps. Adds to *useful the balls that extend the covered part in a sweep along
+// the ray (a cover of what is covered).
+void uncovered_gaps(const ViewRay& ray, const std::vector<const LevelTrace*>& neighbours,
+                    std::vector<std::pair<double, double>>* gaps, std::vector<ClearBall>* useful) {
   struct Chord {
     double start, end;
-    size_t ball;
+    const ClearBall* ball;
     bool operator<(const Chord& o) const { return start < o.start; }
   };
-  std::vector<Chord> covered;
-  for (size_t k = 0; k < balls.size(); ++k) {
-    const ClearBall& b = balls[k];
-    const Vec3 offset = b.centre - ray.origin;
-    const double along = glm::dot(offset, ray.direction);
-    const Vec3 across = offset - along * ray.direction;
-    const double half_chord_squared = b.radius * b.radius - glm::dot(across, across);
-    if (!(half_chord_squared > 0.0)) continue;
-    const double half_chord = std::sqrt(half_chord_squared);
-    if (along + half_chord <= ray.t_near || along - half_chord >= ray.t_far) continue;
-    covered.push_back({along - half_chord, along + half_chord, k});
-  }
+  thread_local std::vector<Chord> covered;  // scratch: no allocation per ray
+  covered.clear();
+  for (const LevelTrace* n : neighbours)
+    for (const ClearBall& b : n->clear_balls) {
+      const Vec3 offset = b.centre - ray.origin;
+      const double along = glm::dot(offset, ray.direction);
+      const Vec3 across = offset - along * ray.direction;
+      const double half_chord_squared = b.radius * b.radius - glm::dot(across, across);
+      if (!(half_chord_squared > 0.0)) continue;
+      const double half_chord = std::sqrt(half_chord_squared);
+      if (along + half_chord <= ray.t_near || along - half_chord >= ray.t_far) continue;
+      covered.push_back({along - half_chord, along + half_chord, &b});
+    }
   std::sort(covered.begin(), covered.end());
-  std::vector<std::pair<double, double>> gaps;
+  gaps->clear();
   double t = ray.t_near;
   for (size_t c = 0; c < covered.size() && t < ray.t_far;) {
     if (covered[c].start > t) {
-      gaps.emplace_back(t, std::min(covered[c].start, ray.t_far));
+      gaps->emplace_back(t, std::min(covered[c].start, ray.t_far));
       t = covered[c].start;
     }
     // Of the chords starting by t, the one reaching farthest.
@@ -85,11 +86,10 @@ std::vector<std::pair<double, double>> uncovered_gaps(const ViewRay& ray,
       if (covered[c].end > covered[best].end) best = c;
     if (covered[best].end > t) {
       t = covered[best].end;
-      useful->push_back(balls[covered[best].ball]);
+      useful->push_back(*covered[best].ball);
     }
   }
-  if (t < ray.t_far) gaps.emplace_back(t, ray.t_far);
-  return gaps;
+  if (t < ray.t_far) gaps->emplace_back(t, ray.t_far);
 }
 
 // The closest approach of a ray that misses, from the previous ray's (whose samples include
@@ -134,12 +134,13 @@ LevelTrace trace_to_level_near(const CanvasField& field, const ViewRay& ray, dou
                                const TraceSettings& settings,
                                const std::vector<const LevelTrace*>& neighbours) {
   LevelTrace trace;
+  trace.samples.reserve(8);
+  trace.clear_balls.reserve(16);
   const RecordingField recording(field, ray, &trace.samples);
   trace.closest_distance = INFINITY;
   trace.t = trace.closest_t = ray.t_near;
-  std::vector<ClearBall> balls;
-  for (const LevelTrace* n : neighbours) balls.insert(balls.end(), n->clear_balls.begin(), n->clear_balls.end());
-  const std::vector<std::pair<double, double>> gaps = uncovered_gaps(ray, balls, &trace.clear_balls);
+  thread_local std::vector<std::pair<double, double>> gaps;  // scratch
+  uncovered_gaps(ray, neighbours, &gaps, &trace.clear_balls);
   for (const auto& [start, end] : gaps) {
     if (trace.queries >= settings.max_steps) break;
     const LevelSetMarch march = march_to_level(recording, ray.origin, ray.direction, level,
