@@ -24,6 +24,8 @@ EmbeddingObjective::EmbeddingObjective(const CanvasField& field, std::vector<Vie
     throw std::invalid_argument("objective: angle and length weights must be finite and >= 0");
   points_.resize(n + 1);
   point_gradient_.resize(n + 1);
+  segments_.resize(n + 1);
+  segment_lengths_.resize(n + 1);
 }
 
 double EmbeddingObjective::level_term(const Eigen::VectorXd& t, Eigen::VectorXd* gradient) const {
@@ -60,10 +62,16 @@ double EmbeddingObjective::angle_term(const Eigen::VectorXd& t, Eigen::VectorXd*
   for (int j = 0; j < m; ++j) point_gradient_[j] = Vec3(0.0);
   const auto scale = [&](int j) { return j < first ? 0.0 : std::abs(t[j - first]); };
 
+  // Each segment and its length once (segment k is p_{k+1} - p_k, in the angles k-1 and k).
+  for (int k = 0; k + 1 < m; ++k) {
+    segments_[k] = points_[k + 1] - points_[k];
+    segment_lengths_[k] = std::sqrt(glm::dot(segments_[k], segments_[k]));
+  }
   double energy = 0.0;
   for (int k = 0; k + 2 < m; ++k) {
-    const Vec3 a = points_[k + 1] - points_[k], b = points_[k + 2] - points_[k + 1];
-    const double la = std::sqrt(glm::dot(a, a)), lb = std::sqrt(glm::dot(b, b));
+    const Vec3& a = segments_[k];
+    const Vec3& b = segments_[k + 1];
+    const double la = segment_lengths_[k], lb = segment_lengths_[k + 1];
     const double tiny = 1e-12 * (1.0 + scale(k) + scale(k + 1) + scale(k + 2));
     if (!(la > tiny) || !(lb > tiny)) continue;
     const double inv = 1.0 / (la * lb);

@@ -5,8 +5,9 @@
 // minimum, the cost the Embree mesh distance had on this machine, METHODS.md), and the real
 // proxy distance (suffix _mesh: ProxySignedDistance of a 30k-triangle geodesic sphere inscribed
 // in the unit sphere, Table 3.1's largest proxy). Prints "name: value" lines: medians over 40
-// strokes of each kind, and the mean field queries per stroke (in all and by phase) to scale to
-// other query costs.
+// strokes of each kind (wall time, and _cpu_ms this thread's CPU time, steadier on a shared
+// machine), and the mean field queries per stroke (in all and by phase) to scale to other
+// query costs.
 #include "canvas/proxy_distance.h"
 #include "embedding/analytic_fields.h"
 #include "embedding/embedding_tools.h"
@@ -18,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <random>
 #include <string>
@@ -54,8 +56,15 @@ PaintedStroke wavy_stroke(std::mt19937& rng, const Vec2& start, double angle, do
   return s;
 }
 
+double thread_cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 struct Measured {
   double median_ms;
+  double median_cpu_ms;  // this thread's CPU time: the machine is shared, wall time is noisy
   double queries;
   double trace_queries, refinement_queries, solve_queries;  // means per stroke, by phase
   double iterations;                                         // mean L-BFGS iterations
@@ -63,11 +72,18 @@ struct Measured {
 
 Measured measure(const std::vector<PaintedStroke>& strokes,
                  const std::function<EmbeddingResult(const PaintedStroke&)>& embed) {
-  std::vector<double> ms;
-  Measured m{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  std::vector<double> ms, cpu_ms;
+  Measured m{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (const PaintedStroke& s : strokes) {
     EmbeddingStats stats;
-    ms.push_back(1e3 * bench::median_seconds(3, [&] { stats = embed(s).stats; }));
+    std::vector<double> cpu;
+    ms.push_back(1e3 * bench::median_seconds(3, [&] {
+      const double start = thread_cpu_seconds();
+      stats = embed(s).stats;
+      cpu.push_back(thread_cpu_seconds() - start);
+    }));
+    std::sort(cpu.begin(), cpu.end());
+    cpu_ms.push_back(1e3 * cpu[cpu.size() / 2]);
     m.queries += double(stats.field_queries);
     m.trace_queries += double(stats.trace_queries);
     m.refinement_queries += double(stats.refinement_queries);
@@ -75,7 +91,9 @@ Measured measure(const std::vector<PaintedStroke>& strokes,
     m.iterations += double(stats.solver_iterations);
   }
   std::sort(ms.begin(), ms.end());
+  std::sort(cpu_ms.begin(), cpu_ms.end());
   m.median_ms = ms[ms.size() / 2];
+  m.median_cpu_ms = cpu_ms[cpu_ms.size() / 2];
   const double count = double(strokes.size());
   m.queries /= count, m.trace_queries /= count, m.refinement_queries /= count;
   m.solve_queries /= count, m.iterations /= count;
@@ -124,6 +142,7 @@ int main() {
     std::printf("field%s_query_ns: %.1f\n", suffix, query_ns(*field));
     const auto report = [&](const std::string& name, const Measured& m) {
       std::printf("%s%s_ms: %.3f\n", name.c_str(), s.c_str(), m.median_ms);
+      std::printf("%s%s_cpu_ms: %.3f\n", name.c_str(), s.c_str(), m.median_cpu_ms);
       std::printf("%s%s_queries: %.0f\n", name.c_str(), s.c_str(), m.queries);
       std::printf("%s%s_queries_trace_refine_solve: %.0f %.0f %.0f\n", name.c_str(), s.c_str(),
                   m.trace_queries, m.refinement_queries, m.solve_queries);
