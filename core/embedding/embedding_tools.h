@@ -58,7 +58,7 @@ struct EmbeddingResult {
 // hierarchical hat-function basis along the stroke: the same minimiser as in plain depths,
 // reached in about a third of the iterations (the angle term is badly conditioned in t).
 struct SolverSettings {
-  int max_iterations = 60;  // L-BFGS iterations
+  int max_iterations = 60;  // L-BFGS iterations (per round of the level set tool's solve)
   // Stop when |∇E| <= gradient_tolerance * sqrt(n) * (mean initial t): scaled by the stroke's
   // distance so that a scene modelled in centimetres converges like one in metres (the level
   // term's gradient is 2 (f - l) (∇f . d), so this bounds |f - l| near 1e-7 of the distance).
@@ -100,7 +100,9 @@ struct LevelSetTool {
   double off_silhouette_relative_decrease = 1e-6;
   // The solve samples the field only where the points move to (ray_field_model.h): rounds of
   // L-BFGS on a model of f along each ray, each round followed by a field query per point that
-  // moved (points already within about 1e-3 of the view distance of a sample need none).
+  // moved (points already within 2e-5 of the mean depth of a sample need none; 5e-4 off the
+  // silhouette), at most 8 rounds. The painted points' rays are traced together
+  // (trace_rays_to_level), inserted points next to their neighbours (trace_to_level_near).
   bool refine = true;
   RefinementSettings refinement;
   TraceSettings trace;
