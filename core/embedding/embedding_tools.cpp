@@ -176,6 +176,10 @@ std::vector<double> solve_depths(const CanvasField& field, const std::vector<Str
 
 // Rounds of solve_depths_on_samples at most.
 constexpr int kMaxSampleRounds = 8;
+// L-BFGS iterations per round at most: the first rounds minimise a model that the next
+// sample changes anyway (60, the whole budget, in the first round cost a quarter more
+// iterations in all for turning angles a half degree smaller).
+constexpr int kMaxRoundIterations = 30;
 // How far a point may move in one round, relative to the mean depth: where the model is
 // extrapolated far from its samples (a slope with no curvature yet) it is not to be trusted.
 constexpr double kSampleRoundTrust = 0.02;
@@ -243,7 +247,9 @@ std::vector<double> solve_depths_on_samples(const CanvasField& field,
   for (int round = 0; round < kMaxSampleRounds; ++round) {
     Solve solve(objective, window_t, window_free);
     const std::vector<double> before = window_t;
-    stats->solver_iterations += solve.run(solver, &window_t);
+    SolverSettings round_solver = solver;
+    round_solver.max_iterations = std::min(solver.max_iterations, kMaxRoundIterations);
+    stats->solver_iterations += solve.run(round_solver, &window_t);
     // Farther than `trust`: the whole step is scaled back (so that it stays smooth).
     double largest = 0.0;
     for (size_t k = 0; k < m; ++k) largest = std::max(largest, std::abs(window_t[k] - before[k]));

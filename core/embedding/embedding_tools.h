@@ -58,7 +58,7 @@ struct EmbeddingResult {
 // hierarchical hat-function basis along the stroke: the same minimiser as in plain depths,
 // reached in about a third of the iterations (the angle term is badly conditioned in t).
 struct SolverSettings {
-  int max_iterations = 60;  // L-BFGS iterations (per round of the level set tool's solve)
+  int max_iterations = 60;  // L-BFGS iterations (per round of the level set tool's solve, at most 30)
   // Stop when |∇E| <= gradient_tolerance * sqrt(n) * (mean initial t): scaled by the stroke's
   // distance so that a scene modelled in centimetres converges like one in metres (the level
   // term's gradient is 2 (f - l) (∇f . d), so this bounds |f - l| near 1e-7 of the distance).
