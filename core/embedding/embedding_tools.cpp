@@ -194,6 +194,9 @@ constexpr double kSampleStepTolerance = 2e-5;
 // as fine a tolerance as for the hits only adds rounds that move the points by a hair (the
 // largest turning angles of the benchmark's leaving strokes stay within 0.1° of it).
 constexpr double kMissSampleStepTolerance = 5e-4;
+// The rounds stop when the model predicted the field within this (relative to the mean
+// depth) at every point it sampled: the next round would minimise nearly the same model.
+constexpr double kModelSurpriseTolerance = 2e-5;
 
 // Minimises E over the free depths from `t` with the level term on the field model of
 // ray_field_model.h: the model starts from the samples of the points' traces; each round
@@ -249,7 +252,8 @@ std::vector<double> solve_depths_on_samples(const CanvasField& field,
     const std::vector<double> before = window_t;
     SolverSettings round_solver = solver;
     round_solver.max_iterations = std::min(solver.max_iterations, kMaxRoundIterations);
-    stats->solver_iterations += solve.run(round_solver, &window_t);
+    const int iterations = solve.run(round_solver, &window_t);
+    stats->solver_iterations += iterations;
     // Farther than `trust`: the whole step is scaled back (so that it stays smooth).
     double largest = 0.0;
     for (size_t k = 0; k < m; ++k) largest = std::max(largest, std::abs(window_t[k] - before[k]));
@@ -257,11 +261,18 @@ std::vector<double> solve_depths_on_samples(const CanvasField& field,
       for (size_t k = 0; k < m; ++k)
         window_t[k] = before[k] + (trust / largest) * (window_t[k] - before[k]);
     bool sampled = false;
+    double largest_surprise = 0.0;  // |f - model| at the new samples, relative to the distance
     for (size_t k : modelled)
       if (window_free[k] && model.distance_to_sample(k, window_t[k]) >
-                                (samples[lo + k].trace.hit ? hit_tolerance : miss_tolerance))
+                                (samples[lo + k].trace.hit ? hit_tolerance : miss_tolerance)) {
+        double predicted = 0.0, predicted_slope = 0.0;
+        model.evaluate(k, window_t[k], &predicted, &predicted_slope);
         model.sample(field, k, rays[k], window_t[k]), ++queries, sampled = true;
-    if (!sampled) break;
+        double value = 0.0, slope = 0.0;
+        model.evaluate(k, window_t[k], &value, &slope);
+        largest_surprise = std::max(largest_surprise, std::abs(value - predicted));
+      }
+    if (!sampled || (iterations < round_solver.max_iterations && largest <= trust && largest_surprise <= kModelSurpriseTolerance * distance)) break;
   }
   std::copy(window_t.begin(), window_t.end(), t.begin() + long(lo));
   stats->field_queries += queries;
