@@ -191,9 +191,11 @@ constexpr double kSampleRoundTrust = 0.02;
 constexpr double kSampleStepTolerance = 2e-5;
 // The same for a point whose ray misses it (off the silhouette): there f changes slowly along
 // the ray, its level term only bends the stroke towards the closest approach, and E is flat;
-// as fine a tolerance as for the hits only adds rounds that move the points by a hair (the
-// largest turning angles of the benchmark's leaving strokes stay within 0.1° of it).
-constexpr double kMissSampleStepTolerance = 5e-4;
+// as fine a tolerance as for the hits only adds rounds that move the points by a hair, and
+// these queries, far off the surface, are a mesh proxy's dearest. (Benchmark's leaving strokes
+// on the mesh: 5e-4 / 2e-3 / 5e-3 take 247 / 135 / 75 solve queries for a largest turning
+// angle of 10.8° / 11.1° / 15.1°.)
+constexpr double kMissSampleStepTolerance = 2e-3;
 // The rounds stop when the model predicted the field within this (relative to the mean
 // depth) at every point it sampled: the next round would minimise nearly the same model.
 constexpr double kModelSurpriseTolerance = 2e-5;
