@@ -24,6 +24,8 @@ EmbeddingObjective::EmbeddingObjective(const CanvasField& field, std::vector<Vie
     throw std::invalid_argument("objective: angle and length weights must be finite and >= 0");
   points_.resize(n + 1);
   point_gradient_.resize(n + 1);
+  segments_.resize(n + 1);
+  segment_lengths_.resize(n + 1);
 }
 
 double EmbeddingObjective::level_term(const Eigen::VectorXd& t, Eigen::VectorXd* gradient) const {
@@ -33,12 +35,18 @@ double EmbeddingObjective::level_term(const Eigen::VectorXd& t, Eigen::VectorXd*
   for (int i = 0; i < n; ++i) {
     const double w = terms_.level_weight[i];
     if (w == 0.0) continue;  // inner hair points: no field query at all
-    const FieldSample s = field_.sample(rays_[i].at(t[i]));
-    ++field_queries_;
-    const double residual = s.value - terms_.level[i];
+    double value, slope;  // f(p_i) and grad f . d_i (Eq. 3.5)
+    if (model_) {
+      model_->evaluate(size_t(i), t[i], &value, &slope);
+    } else {
+      const FieldSample s = field_.sample(rays_[i].at(t[i]));
+      ++field_queries_;
+      value = s.value, slope = glm::dot(s.gradient, rays_[i].direction);
+    }
+    const double residual = value - terms_.level[i];
     energy += w * residual * residual;
     // Eq. 3.5 and the chain rule: dE_level/dt_i = 2 w_i (f(p_i) - l_i) (grad f . d_i).
-    if (gradient) (*gradient)[i] = 2.0 * w * residual * glm::dot(s.gradient, rays_[i].direction);
+    if (gradient) (*gradient)[i] = 2.0 * w * residual * slope;
   }
   return energy;
 }
@@ -54,10 +62,16 @@ double EmbeddingObjective::angle_term(const Eigen::VectorXd& t, Eigen::VectorXd*
   for (int j = 0; j < m; ++j) point_gradient_[j] = Vec3(0.0);
   const auto scale = [&](int j) { return j < first ? 0.0 : std::abs(t[j - first]); };
 
+  // Each segment and its length once (segment k is p_{k+1} - p_k, in the angles k-1 and k).
+  for (int k = 0; k + 1 < m; ++k) {
+    segments_[k] = points_[k + 1] - points_[k];
+    segment_lengths_[k] = std::sqrt(glm::dot(segments_[k], segments_[k]));
+  }
   double energy = 0.0;
   for (int k = 0; k + 2 < m; ++k) {
-    const Vec3 a = points_[k + 1] - points_[k], b = points_[k + 2] - points_[k + 1];
-    const double la = std::sqrt(glm::dot(a, a)), lb = std::sqrt(glm::dot(b, b));
+    const Vec3& a = segments_[k];
+    const Vec3& b = segments_[k + 1];
+    const double la = segment_lengths_[k], lb = segment_lengths_[k + 1];
     const double tiny = 1e-12 * (1.0 + scale(k) + scale(k + 1) + scale(k + 2));
     if (!(la > tiny) || !(lb > tiny)) continue;
     const double inv = 1.0 / (la * lb);
@@ -99,7 +113,7 @@ double EmbeddingObjective::length_term(const Eigen::VectorXd& t, Eigen::VectorXd
 
 double EmbeddingObjective::operator()(const Eigen::VectorXd& t, Eigen::VectorXd& gradient) const {
   gradient.setZero(point_count());
-  Eigen::VectorXd term_gradient;
+  Eigen::VectorXd& term_gradient = term_gradient_;
   double energy = level_term(t, &term_gradient);
   gradient += term_gradient;
   if (terms_.angle_weight > 0.0) {
