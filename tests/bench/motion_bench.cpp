@@ -9,8 +9,10 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <memory>
 
@@ -95,6 +97,60 @@ double render_seconds(const Scene& scene, double& mib, double& cpu) {
   return seconds;
 }
 
+double thread_cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// The ray casts alone ("--rays"): the view ray through every pixel center of the frame, every
+// TAO hit over the intervals the scene's effects read (the union of their time ranges), on one
+// thread. Prints NAME_rays_cpu_s (thread CPU seconds, scene build excluded) and NAME_hits; with
+// `dump_path`, writes every hit (pixel index, then the TaoHit fields) to that file so that two
+// builds can be compared hit for hit.
+void intersect_only(const char* name, const Scene& scene, const std::string& dump_path) {
+  const TimeAggregateObject& tao = *scene.object.tao;
+  double begin = tao.time_end(), end = tao.time_begin();
+  for (const MotionEffect& e : scene.object.effects) {
+    const auto range = effect_time_range(e);
+    begin = std::min(begin, range.first);
+    end = std::max(end, range.second);
+  }
+  const int first = tao.interval_at(std::max(begin, tao.time_begin()));
+  const int last = tao.interval_at(std::min(end, tao.time_end()));
+  const TaoIntersector intersector(tao);
+  std::FILE* dump = dump_path.empty() ? nullptr : std::fopen(dump_path.c_str(), "wb");
+  std::vector<TaoHit> hits;
+  long long hit_count = 0;
+  const double start = thread_cpu_seconds();
+  const Camera& camera = scene.camera;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec2 pixel(x + 0.5, y + 0.5);
+      const Vec3 origin = camera.unproject(pixel, 0.0);
+      const Vec3 direction = camera.unproject(pixel, 1.0) - origin;
+      hits.clear();
+      intersector.intersect_all(origin, direction, camera.clip_start(), camera.clip_end(), hits,
+                                first, last);
+      hit_count += (long long)hits.size();
+      if (dump)
+        for (const TaoHit& h : hits) {
+          const int index = y * camera.width() + x, on_patch = h.on_patch;
+          std::fwrite(&index, sizeof index, 1, dump);
+          std::fwrite(&on_patch, sizeof on_patch, 1, dump);
+          std::fwrite(&h.step, sizeof h.step, 1, dump);
+          std::fwrite(&h.primitive, sizeof h.primitive, 1, dump);
+          const double values[4] = {h.distance, h.time, h.a, h.b};
+          std::fwrite(values, sizeof values, 1, dump);
+        }
+    }
+  const double cpu = thread_cpu_seconds() - start;
+  if (dump) std::fclose(dump);
+  std::printf("%s_rays_cpu_s: %.3f\n%s_hits: %lld\n", name, cpu, name, hit_count);
+  std::printf("%s_rays_tao_mib: %.2f\n", name, double(tao.memory_bytes() + intersector.embree_bytes()) / double(1 << 20));
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -144,16 +200,21 @@ int main(int argc, char** argv) {
   // 37k triangles: a wobbling sphere moving diagonally, blur plus instant render.
   int mesh_width = width, mesh_height = height;
   // Arguments: "--quick" renders the 37k mesh at 640x360; names (ball, rod, mesh37k) pick scenes.
-  bool quick = false, run_ball = true, run_rod = true, run_mesh = true;
+  // "--rays" times the ray casts alone instead of whole frames (intersect_only), and
+  // "--dump-hits=PREFIX" writes their hits to PREFIX_NAME.bin.
+  bool quick = false, rays = false, run_ball = true, run_rod = true, run_mesh = true;
+  std::string dump_prefix;
   if (argc > 1) run_ball = run_rod = run_mesh = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     quick |= a == "--quick";
+    rays |= a == "--rays";
+    if (a.rfind("--dump-hits=", 0) == 0) rays = true, dump_prefix = a.substr(12);
     run_ball |= a == "ball";
     run_rod |= a == "rod";
     run_mesh |= a == "mesh37k";
   }
-  if (quick && !run_ball && !run_rod && !run_mesh) run_ball = run_rod = run_mesh = true;
+  if ((quick || rays) && !run_ball && !run_rod && !run_mesh) run_ball = run_rod = run_mesh = true;
   if (quick) mesh_width = 640, mesh_height = 360;
   Scene mesh37k{camera_looking_down_z(15.0, mesh_width, mesh_height), {}, {}};
   {
@@ -173,6 +234,15 @@ int main(int argc, char** argv) {
     MotionEffect instant;
     instant.time = 1.0;
     mesh37k.object.effects = {instant, blur};
+  }
+  if (rays) {
+    const auto dump = [&](const char* name) {
+      return dump_prefix.empty() ? std::string() : dump_prefix + "_" + name + ".bin";
+    };
+    if (run_ball) intersect_only("ball", ball, dump("ball"));
+    if (run_rod) intersect_only("rod", rod, dump("rod"));
+    if (run_mesh) intersect_only("mesh37k", mesh37k, dump("mesh37k"));
+    return 0;
   }
   double ball_mib = 0, rod_mib = 0, mesh_mib = 0, cpu = 0;
   if (run_ball) {
