@@ -1,0 +1,138 @@
+#include "motion/tao_intersector.h"
+
+#include "motion/adaptive_sampling.h"
+#include "motion/bilinear_patch.h"
+#include "motion_test_meshes.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <tuple>
+#include <vector>
+
+namespace impasto {
+namespace {
+
+BilinearPatch edge_patch(const TimeAggregateObject& tao, int interval, int edge) {
+  const auto& e = tao.edges()[size_t(edge)];
+  return {tao.position(interval, e[0]), tao.position(interval, e[1]),
+          tao.position(interval + 1, e[0]), tao.position(interval + 1, e[1])};
+}
+
+// Every root of every patch of intervals [first, last], by testing each patch in double
+// precision: what intersect_all must report, bit for bit (it runs the same test after its
+// bounding boxes and float pre-test).
+std::vector<std::tuple<int, int, double, double, double>> brute_force_patch_hits(
+    const TimeAggregateObject& tao, const Vec3& origin, const Vec3& direction, int first,
+    int last) {
+  std::vector<std::tuple<int, int, double, double, double>> hits;
+  const PatchRay ray(origin, direction);
+  for (int i = first; i <= last; ++i)
+    for (int e = 0; e < tao.edge_count(); ++e) {
+      PatchHit found[2];
+      const int n = intersect_bilinear_patch(edge_patch(tao, i, e), ray, 0.0, 1e30, found);
+      for (int k = 0; k < n; ++k) hits.emplace_back(i, e, found[k].distance, found[k].r, found[k].s);
+    }
+  std::sort(hits.begin(), hits.end());
+  return hits;
+}
+
+std::vector<std::tuple<int, int, double, double, double>> patch_hits(
+    const TaoIntersector& intersector, const Vec3& origin, const Vec3& direction, int first,
+    int last) {
+  std::vector<TaoHit> hits;
+  intersector.intersect_all(origin, direction, 0.0, 1e30, hits, first, last);
+  EXPECT_TRUE(std::is_sorted(hits.begin(), hits.end(), [](const TaoHit& a, const TaoHit& b) {
+    return a.distance < b.distance;
+  }));
+  std::vector<std::tuple<int, int, double, double, double>> out;
+  for (const TaoHit& h : hits)
+    if (h.on_patch) out.emplace_back(h.step, h.primitive, h.distance, h.a, h.b);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A spinning, translating sphere, optionally far from the origin (large coordinates make the
+// float rounding of the pre-test largest relative to the patches).
+std::shared_ptr<TimeAggregateObject> moving_sphere(const Vec3& offset) {
+  const test::MeshData mesh = test::uv_sphere(6, 8, 1.0);
+  return test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 21),
+                             [offset](const Vec3& p, double t) {
+                               return test::rotate_z(test::rotate_y(p, 3.0 * t), 1.5 * t) +
+                                      Vec3(-2.0 + 4.0 * t, 0.3 * std::sin(4.0 * t), 0.0) + offset;
+                             });
+}
+
+// Rays aimed at points on patch boundaries (grazing the bounding boxes and the pre-test's
+// margin): a vertex at a sample time (a corner of several patches), an edge's midpoint at a
+// sample time (r = 0), a point of a vertex's path between samples (s = 0), and random points
+// inside patches; from random origins in front of the object.
+TEST(TaoIntersector, ReportsEveryPatchRootOnceEvenOnPatchBoundaries) {
+  for (const Vec3& offset : {Vec3(0.0), Vec3(1000.0, -700.0, 300.0)}) {
+    const auto tao = moving_sphere(offset);
+    const TaoIntersector intersector(*tao);
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    int checked = 0, roots = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+      const int interval = int(unit(random) * (tao->sample_count() - 1));
+      const int edge = int(unit(random) * tao->edge_count());
+      const BilinearPatch p = edge_patch(*tao, interval, edge);
+      Vec3 target;
+      switch (trial % 4) {
+        case 0: target = p.p00; break;
+        case 1: target = p.at(0.0, 0.5); break;
+        case 2: target = p.at(unit(random), 0.0); break;
+        default: target = p.at(unit(random), unit(random)); break;
+      }
+      const Vec3 origin =
+          offset + Vec3(4.0 * unit(random) - 2.0, 4.0 * unit(random) - 2.0, 6.0 + unit(random));
+      const Vec3 direction = target - origin;
+      const auto expected = brute_force_patch_hits(*tao, origin, direction, 0, tao->sample_count() - 2);
+      const auto found = patch_hits(intersector, origin, direction, 0, tao->sample_count() - 2);
+      EXPECT_EQ(found, expected) << "trial " << trial << ", offset " << offset.x;
+      ++checked;
+      roots += int(expected.size());
+    }
+    EXPECT_EQ(checked, 300);
+    EXPECT_GT(roots, 300);  // the rays do hit (each aims at a patch)
+  }
+}
+
+// A ray lying in the plane of a translating edge's patch, and one just off it: the grazing
+// cases give the brute-force answer.
+TEST(TaoIntersector, GrazingRaysAlongAPlanarPatchMatchTheDoubleTest) {
+  test::MeshData tri;
+  tri.vertices = {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0, 0.5, 0}};
+  tri.triangles = {{0, 1, 2}};
+  const auto tao = test::sample_motion(tri, uniform_sample_times(0.0, 1.0, 5),
+                                       [](const Vec3& p, double t) { return p + Vec3(0, 2 * t, 0); });
+  const TaoIntersector intersector(*tao);
+  // The bottom edge y = -0.5 + 2 t sweeps the plane z = 0; rays in and near that plane.
+  for (double z : {0.0, 1e-12, -1e-9, 1e-6}) {
+    for (double y : {-0.5, -0.2, 0.0, 1.5}) {
+      const Vec3 origin(-3.0, y, 5.0 + z), direction(1.0, 0.01, -1.0);
+      EXPECT_EQ(patch_hits(intersector, origin, direction, 0, 3),
+                brute_force_patch_hits(*tao, origin, direction, 0, 3))
+          << "z " << z << " y " << y;
+    }
+  }
+}
+
+// Restricting the intervals reports exactly the patches of those intervals.
+TEST(TaoIntersector, IntervalRangeKeepsOnlyItsPatches) {
+  const auto tao = moving_sphere(Vec3(0.0));
+  const TaoIntersector intersector(*tao);
+  const Vec3 origin(0.1, 0.05, 8.0), direction(0.0, 0.0, -1.0);
+  const int last = tao->sample_count() - 2;
+  for (const auto& [first, end] : {std::pair{0, last}, std::pair{3, 9}, std::pair{8, 8}, std::pair{15, last}}) {
+    EXPECT_EQ(patch_hits(intersector, origin, direction, first, end),
+              brute_force_patch_hits(*tao, origin, direction, first, end))
+        << first << ".." << end;
+  }
+}
+
+}  // namespace
+}  // namespace impasto
