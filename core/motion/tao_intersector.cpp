@@ -18,20 +18,17 @@ namespace impasto {
 // render, a blur's shutter) then traverses only the chunks it needs, not the whole motion.
 constexpr int kChunkSamples = 8;
 
-// The user data of the patch geometry of one sample interval (primitive ID = edge index).
-struct IntervalPatches {
+struct PatchChunk {
   const TimeAggregateObject* tao;
-  const float* vertices;  // the float copy of the TAO's positions (sample-major float3)
-  int interval;
+  int first_interval;
 };
 
 struct TaoIntersector::Impl {
   RTCDevice device = nullptr;
   // Chunk c starts at sample c * kChunkSamples: its sampled triangles, and its patches.
-  std::vector<RTCScene> triangle_chunks, patch_chunks;
-  std::vector<IntervalPatches> intervals;   // the patch geometries' user data, one per interval
+  std::vector<RTCScene> triangle_chunks, patch_chunk_scenes;
+  std::vector<PatchChunk> patch_chunks;  // the patch geometries' user data, one per chunk
   std::vector<float> vertices;  // N_t * N_V float3, plus padding Embree may read past the end
-  float largest_coordinate = 0.0f;  // max |coordinate| of every TAO position
   std::atomic<long long> embree_bytes{0};
 };
 
@@ -43,10 +40,6 @@ struct CollectContext {
   const TimeAggregateObject* tao;
   Vec3 origin, direction;
   PatchRay patch_ray;
-  // The float pre-test of the patches (patch_misses): the ray origin, the patch test's frame
-  // u1, u2, and the margin that covers the float rounding.
-  float origin_f[3], u1_f[3], u2_f[3];
-  float margin;
   double t_min, t_max;
   int first_interval, last_interval;
   int chunk_first_sample;  // sample of the chunk scene being traversed (its geometry ID 0)
@@ -96,39 +89,6 @@ void triangle_filter(const RTCFilterFunctionNArguments* args) {
   c->hits->push_back({distance, tao.times()[size_t(sample)], sample, triangle, false, u, v});
 }
 
-// True when the float copies of the patch's corners show that the ray cannot hit it: seen
-// along the ray (projected onto the patch test's frame u1, u2), the corners' box, or their box
-// in the frame turned by 45 degrees, leaves out the ray by more than the margin. The patch lies
-// in its corners' convex hull, so this only rejects misses; it is the same test that
-// intersect_bilinear_patch starts with, on half the memory (float corners) and padded by
-// `margin`, which bounds the float rounding of positions, ray and frame (1e-5 of the largest
-// coordinate plus the origin's, about ten times the worst case of some 1e-6), so that it never
-// rejects a patch that the double-precision test hits.
-bool patch_misses(const CollectContext& c, const float* p00, const float* p01, const float* p10,
-                  const float* p11) {
-  float x[4], y[4];
-  const float* corners[4] = {p00, p01, p10, p11};
-  for (int k = 0; k < 4; ++k) {
-    const float dx = corners[k][0] - c.origin_f[0], dy = corners[k][1] - c.origin_f[1],
-                dz = corners[k][2] - c.origin_f[2];
-    x[k] = dx * c.u1_f[0] + dy * c.u1_f[1] + dz * c.u1_f[2];
-    y[k] = dx * c.u2_f[0] + dy * c.u2_f[1] + dz * c.u2_f[2];
-  }
-  const float m = c.margin, m2 = 2.0f * c.margin;
-  const auto lo = [](float a, float b, float c_, float d) {
-    return std::min(std::min(a, b), std::min(c_, d));
-  };
-  const auto hi = [](float a, float b, float c_, float d) {
-    return std::max(std::max(a, b), std::max(c_, d));
-  };
-  const float sum[4] = {x[0] + y[0], x[1] + y[1], x[2] + y[2], x[3] + y[3]};
-  const float diff[4] = {x[0] - y[0], x[1] - y[1], x[2] - y[2], x[3] - y[3]};
-  return (lo(x[0], x[1], x[2], x[3]) > m) | (hi(x[0], x[1], x[2], x[3]) < -m) |
-         (lo(y[0], y[1], y[2], y[3]) > m) | (hi(y[0], y[1], y[2], y[3]) < -m) |
-         (lo(sum[0], sum[1], sum[2], sum[3]) > m2) | (hi(sum[0], sum[1], sum[2], sum[3]) < -m2) |
-         (lo(diff[0], diff[1], diff[2], diff[3]) > m2) | (hi(diff[0], diff[1], diff[2], diff[3]) < -m2);
-}
-
 BilinearPatch edge_patch(const TimeAggregateObject& tao, int interval, int edge) {
   const auto& e = tao.edges()[size_t(edge)];
   return {tao.position(interval, e[0]), tao.position(interval, e[1]),
@@ -136,8 +96,11 @@ BilinearPatch edge_patch(const TimeAggregateObject& tao, int interval, int edge)
 }
 
 void patch_bounds(const RTCBoundsFunctionArguments* args) {
-  const auto& patches = *static_cast<const IntervalPatches*>(args->geometryUserPtr);
-  const BilinearPatch p = edge_patch(*patches.tao, patches.interval, int(args->primID));
+  const auto& chunk = *static_cast<const PatchChunk*>(args->geometryUserPtr);
+  const TimeAggregateObject& tao = *chunk.tao;
+  const int edges = tao.edge_count();
+  const BilinearPatch p = edge_patch(tao, chunk.first_interval + int(args->primID) / edges,
+                                     int(args->primID) % edges);
   Vec3 lo = glm::min(glm::min(p.p00, p.p01), glm::min(p.p10, p.p11));
   Vec3 hi = glm::max(glm::max(p.p00, p.p01), glm::max(p.p10, p.p11));
   // The patch is tested in double precision; pad the float box so that it stays conservative.
@@ -153,16 +116,14 @@ void patch_bounds(const RTCBoundsFunctionArguments* args) {
 void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   if (args->valid[0] == 0) return;
   const auto* c = reinterpret_cast<const CollectContext*>(args->context);
-  const auto& patches = *static_cast<const IntervalPatches*>(args->geometryUserPtr);
-  const int interval = patches.interval, edge = int(args->primID);
-  if (interval < c->first_interval || interval > c->last_interval) return;
   const TimeAggregateObject& tao = *c->tao;
-  const auto& e = tao.edges()[size_t(edge)];
-  const float* sample0 = patches.vertices + size_t(interval) * size_t(tao.vertex_count()) * 3;
-  const float* sample1 = sample0 + size_t(tao.vertex_count()) * 3;
-  if (patch_misses(*c, sample0 + 3 * e[0], sample0 + 3 * e[1], sample1 + 3 * e[0],
-                   sample1 + 3 * e[1]))
-    return;
+  const int edges = tao.edge_count();
+  // Primitive ID = (interval - the chunk's first interval) * N_E + edge.
+  const int local_interval = int(args->primID) / edges;
+  const int edge = int(args->primID) - local_interval * edges;
+  const int interval =
+      static_cast<const PatchChunk*>(args->geometryUserPtr)->first_interval + local_interval;
+  if (interval < c->first_interval || interval > c->last_interval) return;
   PatchHit found[2];
   const int n = intersect_bilinear_patch(edge_patch(tao, interval, edge), c->patch_ray,
                                          c->t_min, c->t_max, found);
@@ -184,30 +145,27 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
   rtcSetDeviceMemoryMonitorFunction(m.device, count_embree_bytes, &m.embree_bytes);
   const size_t n_v = size_t(tao.vertex_count());
   m.vertices.resize(size_t(tao.sample_count()) * n_v * 3 + 4);
-  double largest = 0.0;
   for (int i = 0; i < tao.sample_count(); ++i)
     for (size_t j = 0; j < n_v; ++j) {
       const Vec3& p = tao.position(i, int(j));
       float* out = &m.vertices[(size_t(i) * n_v + j) * 3];
       out[0] = float(p.x), out[1] = float(p.y), out[2] = float(p.z);
-      largest = std::max({largest, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
     }
-  m.largest_coordinate = float(largest);
   const int chunk_count = (tao.sample_count() + kChunkSamples - 1) / kChunkSamples;
-  // Stable addresses: Embree keeps pointers.
-  m.intervals.reserve(size_t(tao.sample_count() - 1));
+  m.patch_chunks.reserve(size_t(chunk_count));  // stable addresses: Embree keeps pointers
   for (int chunk = 0; chunk < chunk_count; ++chunk) {
     const int first = chunk * kChunkSamples;
     const int end = std::min(first + kChunkSamples, tao.sample_count());
     // Triangles and patches in separate scenes, so that each gets its own build quality:
-    // Embree's SAH build (medium quality) gives the triangles a better BVH in less memory than
-    // the Morton build (low), but the patches (user geometry) a BVH half again as large.
+    // Embree's SAH build (medium quality) gives the triangles a BVH in less memory than the
+    // Morton build (low), with the same hits, but the patches (user geometry) one half again
+    // as large.
     RTCScene scene = rtcNewScene(m.device);
     m.triangle_chunks.push_back(scene);
     rtcSetSceneFlags(scene, RTC_SCENE_FLAG_COMPACT | RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
     RTCScene patch_scene = rtcNewScene(m.device);
-    m.patch_chunks.push_back(patch_scene);
+    m.patch_chunk_scenes.push_back(patch_scene);
     rtcSetSceneFlags(patch_scene, RTC_SCENE_FLAG_COMPACT | RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(patch_scene, RTC_BUILD_QUALITY_LOW);
     // One triangle geometry per sample: geometry ID = sample - first.
@@ -226,22 +184,25 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
       if (id != unsigned(i - first))
         throw std::runtime_error("Embree geometry IDs are not sequential");
     }
-    // The swept edges of each interval starting in this chunk, one geometry per interval
-    // (primitive ID = edge index; no division in the intersection callback).
-    for (int interval = first; interval < std::min(end, tao.sample_count() - 1); ++interval) {
-      m.intervals.push_back({&tao, m.vertices.data(), interval});
-      IntervalPatches* user = &m.intervals.back();
-      RTCGeometry patches = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
-      rtcSetGeometryUserPrimitiveCount(patches, unsigned(tao.edge_count()));
-      rtcSetGeometryUserData(patches, user);
-      rtcSetGeometryBoundsFunction(patches, patch_bounds, user);
-      rtcSetGeometryIntersectFunction(patches, patch_intersect);
-      rtcSetGeometryOccludedFunction(patches, patch_occluded);
-      rtcCommitGeometry(patches);
-      rtcAttachGeometry(patch_scene, patches);
-      rtcReleaseGeometry(patches);
-    }
+    // The swept edges of the intervals starting in this chunk: primitive ID =
+    // (interval - first) * N_E + edge.
+    const int intervals = std::min(end, tao.sample_count() - 1) - first;
     rtcCommitScene(scene);
+    if (intervals <= 0) {
+      rtcCommitScene(patch_scene);
+      continue;
+    }
+    m.patch_chunks.push_back({&tao, first});
+    PatchChunk* user = &m.patch_chunks.back();
+    RTCGeometry patches = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(patches, unsigned(intervals) * unsigned(tao.edge_count()));
+    rtcSetGeometryUserData(patches, user);
+    rtcSetGeometryBoundsFunction(patches, patch_bounds, user);
+    rtcSetGeometryIntersectFunction(patches, patch_intersect);
+    rtcSetGeometryOccludedFunction(patches, patch_occluded);
+    rtcCommitGeometry(patches);
+    rtcAttachGeometry(patch_scene, patches);
+    rtcReleaseGeometry(patches);
     rtcCommitScene(patch_scene);
   }
   const RTCError error = rtcGetDeviceError(m.device);
@@ -252,7 +213,7 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
 
 TaoIntersector::~TaoIntersector() {
   for (RTCScene scene : impl_->triangle_chunks) rtcReleaseScene(scene);
-  for (RTCScene scene : impl_->patch_chunks) rtcReleaseScene(scene);
+  for (RTCScene scene : impl_->patch_chunk_scenes) rtcReleaseScene(scene);
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
@@ -265,15 +226,8 @@ void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, do
                                    double t_max, std::vector<TaoHit>& hits, int first_interval,
                                    int last_interval) const {
   const size_t first = hits.size();
-  CollectContext c{{}, &tao_, origin, direction, PatchRay(origin, direction), {}, {}, {}, 0.0f,
-                   t_min, t_max, first_interval, last_interval, 0, &hits};
-  for (int k = 0; k < 3; ++k) {
-    c.origin_f[k] = float(origin[k]);
-    c.u1_f[k] = float(c.patch_ray.u1[k]);
-    c.u2_f[k] = float(c.patch_ray.u2[k]);
-  }
-  c.margin = 1e-5f * (impl_->largest_coordinate +
-                      float(std::max({std::abs(origin.x), std::abs(origin.y), std::abs(origin.z)})));
+  CollectContext c{{}, &tao_, origin, direction, PatchRay(origin, direction), t_min, t_max,
+                   first_interval, last_interval, 0, &hits};
   rtcInitIntersectContext(&c.context);
   RTCRayHit rayhit;
   rayhit.ray.org_x = float(origin.x), rayhit.ray.org_y = float(origin.y),
@@ -298,7 +252,7 @@ void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, do
   for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
     c.chunk_first_sample = chunk * kChunkSamples;
     rtcIntersect1(impl_->triangle_chunks[size_t(chunk)], &c.context, &rayhit);
-    rtcIntersect1(impl_->patch_chunks[size_t(chunk)], &c.context, &rayhit);
+    rtcIntersect1(impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &rayhit);
   }
 
   // A primitive referenced from several BVH leaves reports the same hit more than once, with

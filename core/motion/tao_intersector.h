@@ -1,9 +1,9 @@
 #pragma once
 // Every intersection of a ray with a time aggregate object (thesis §5.3.2): Embree 3 scenes
 // holding the N_t sampled meshes (one triangle geometry per sample, sharing the TAO's index
-// buffer) and user geometries of the (N_t - 1) * N_E bilinear patches (Eq. 5.2), one scene per
-// run of a few consecutive samples so that a query for some sample intervals only traverses
-// the scenes of those intervals. Traversal
+// buffer) and user geometries of the (N_t - 1) * N_E bilinear patches (Eq. 5.2), a scene of
+// triangles and one of patches per run of a few consecutive samples so that a query for some
+// sample intervals only traverses the scenes of those intervals. Traversal
 // never stops at a hit: the triangle filter and the patch callback record the hit in double
 // precision and reject it, so Embree visits every primitive along the ray.
 #include "base/vec.h"

@@ -22,8 +22,8 @@ BilinearPatch edge_patch(const TimeAggregateObject& tao, int interval, int edge)
 }
 
 // Every root of every patch of intervals [first, last], by testing each patch in double
-// precision: what intersect_all must report, bit for bit (it runs the same test after its
-// bounding boxes and float pre-test).
+// precision: what intersect_all must report, bit for bit (it runs the same test on the patches
+// whose bounding boxes the ray meets).
 std::vector<std::tuple<int, int, double, double, double>> brute_force_patch_hits(
     const TimeAggregateObject& tao, const Vec3& origin, const Vec3& direction, int first,
     int last) {
@@ -55,7 +55,7 @@ std::vector<std::tuple<int, int, double, double, double>> patch_hits(
 }
 
 // A spinning, translating sphere, optionally far from the origin (large coordinates make the
-// float rounding of the pre-test largest relative to the patches).
+// float rounding of Embree's boxes largest relative to the patches).
 std::shared_ptr<TimeAggregateObject> moving_sphere(const Vec3& offset) {
   const test::MeshData mesh = test::uv_sphere(6, 8, 1.0);
   return test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 21),
@@ -65,8 +65,7 @@ std::shared_ptr<TimeAggregateObject> moving_sphere(const Vec3& offset) {
                              });
 }
 
-// Rays aimed at points on patch boundaries (grazing the bounding boxes and the pre-test's
-// margin): a vertex at a sample time (a corner of several patches), an edge's midpoint at a
+// Rays aimed at points on patch boundaries (grazing the padded float bounding boxes): a vertex at a sample time (a corner of several patches), an edge's midpoint at a
 // sample time (r = 0), a point of a vertex's path between samples (s = 0), and random points
 // inside patches; from random origins in front of the object.
 TEST(TaoIntersector, ReportsEveryPatchRootOnceEvenOnPatchBoundaries) {
