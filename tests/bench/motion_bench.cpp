@@ -105,7 +105,8 @@ double thread_cpu_seconds() {
 
 // The ray casts alone ("--rays"): the view ray through every pixel center of the frame, every
 // TAO hit over the intervals the scene's effects read (the union of their time ranges), on one
-// thread. Prints NAME_rays_cpu_s (thread CPU seconds, scene build excluded) and NAME_hits; with
+// thread. Prints NAME_rays_cpu_s (thread CPU seconds, scene build excluded), NAME_hits and
+// NAME_rays_tao_mib (the TAO and its Embree scenes); with
 // `dump_path`, writes every hit (pixel index, then the TaoHit fields) to that file so that two
 // builds can be compared hit for hit.
 void intersect_only(const char* name, const Scene& scene, const std::string& dump_path) {
@@ -147,7 +148,8 @@ void intersect_only(const char* name, const Scene& scene, const std::string& dum
   const double cpu = thread_cpu_seconds() - start;
   if (dump) std::fclose(dump);
   std::printf("%s_rays_cpu_s: %.3f\n%s_hits: %lld\n", name, cpu, name, hit_count);
-  std::printf("%s_rays_tao_mib: %.2f\n", name, double(tao.memory_bytes() + intersector.embree_bytes()) / double(1 << 20));
+  const double mib = double(tao.memory_bytes() + intersector.embree_bytes()) / double(1 << 20);
+  std::printf("%s_rays_tao_mib: %.2f\n", name, mib);
   std::fflush(stdout);
 }
 
