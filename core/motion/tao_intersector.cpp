@@ -12,7 +12,7 @@
 
 namespace impasto {
 
-// The TAO is cut along time into chunks of kChunkSamples samples, one Embree scene each:
+// The TAO is cut along time into chunks of kChunkSamples samples, two Embree scenes each:
 // chunk c holds the triangles of samples [first_sample, first_sample + kChunkSamples) and the
 // patches of the intervals that start there. A query restricted to some intervals (an instant
 // render, a blur's shutter) then traverses only the chunks it needs, not the whole motion.
@@ -25,7 +25,8 @@ struct PatchChunk {
 
 struct TaoIntersector::Impl {
   RTCDevice device = nullptr;
-  std::vector<RTCScene> chunks;          // chunk c starts at sample c * kChunkSamples
+  // Chunk c starts at sample c * kChunkSamples: its sampled triangles, and its patches.
+  std::vector<RTCScene> triangle_chunks, patch_chunk_scenes;
   std::vector<PatchChunk> patch_chunks;  // the patch geometries' user data, one per chunk
   std::vector<float> vertices;  // N_t * N_V float3, plus padding Embree may read past the end
   std::atomic<long long> embree_bytes{0};
@@ -155,10 +156,18 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
   for (int chunk = 0; chunk < chunk_count; ++chunk) {
     const int first = chunk * kChunkSamples;
     const int end = std::min(first + kChunkSamples, tao.sample_count());
+    // Triangles and patches in separate scenes, so that each gets its own build quality:
+    // Embree's SAH build (medium quality) gives the triangles a BVH in less memory than the
+    // Morton build (low), with the same hits, but the patches (user geometry) one half again
+    // as large.
     RTCScene scene = rtcNewScene(m.device);
-    m.chunks.push_back(scene);
+    m.triangle_chunks.push_back(scene);
     rtcSetSceneFlags(scene, RTC_SCENE_FLAG_COMPACT | RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+    RTCScene patch_scene = rtcNewScene(m.device);
+    m.patch_chunk_scenes.push_back(patch_scene);
+    rtcSetSceneFlags(patch_scene, RTC_SCENE_FLAG_COMPACT | RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(patch_scene, RTC_BUILD_QUALITY_LOW);
     // One triangle geometry per sample: geometry ID = sample - first.
     for (int i = first; i < end; ++i) {
       RTCGeometry g = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -178,8 +187,9 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
     // The swept edges of the intervals starting in this chunk: primitive ID =
     // (interval - first) * N_E + edge.
     const int intervals = std::min(end, tao.sample_count() - 1) - first;
+    rtcCommitScene(scene);
     if (intervals <= 0) {
-      rtcCommitScene(scene);
+      rtcCommitScene(patch_scene);
       continue;
     }
     m.patch_chunks.push_back({&tao, first});
@@ -191,9 +201,9 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
     rtcSetGeometryIntersectFunction(patches, patch_intersect);
     rtcSetGeometryOccludedFunction(patches, patch_occluded);
     rtcCommitGeometry(patches);
-    rtcAttachGeometry(scene, patches);
+    rtcAttachGeometry(patch_scene, patches);
     rtcReleaseGeometry(patches);
-    rtcCommitScene(scene);
+    rtcCommitScene(patch_scene);
   }
   const RTCError error = rtcGetDeviceError(m.device);
   if (error != RTC_ERROR_NONE)
@@ -202,7 +212,8 @@ TaoIntersector::TaoIntersector(const TimeAggregateObject& tao)
 }
 
 TaoIntersector::~TaoIntersector() {
-  for (RTCScene scene : impl_->chunks) rtcReleaseScene(scene);
+  for (RTCScene scene : impl_->triangle_chunks) rtcReleaseScene(scene);
+  for (RTCScene scene : impl_->patch_chunk_scenes) rtcReleaseScene(scene);
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
@@ -240,7 +251,8 @@ void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, do
   const int last_chunk = first_interval <= last_interval ? (last_interval + 1) / kChunkSamples : -1;
   for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
     c.chunk_first_sample = chunk * kChunkSamples;
-    rtcIntersect1(impl_->chunks[size_t(chunk)], &c.context, &rayhit);
+    rtcIntersect1(impl_->triangle_chunks[size_t(chunk)], &c.context, &rayhit);
+    rtcIntersect1(impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &rayhit);
   }
 
   // A primitive referenced from several BVH leaves reports the same hit more than once, with
