@@ -193,12 +193,35 @@ void* create_leaf(RTCThreadLocalAllocator allocator, const RTCBuildPrimitive* pr
   return node;
 }
 
-// Each thread's previous answer: its triangle bounds the distance of the next query.
-struct QueryHint {
+// Each thread's memory of its previous queries on one proxy (keyed by the proxy's owner id,
+// never reused, so it cannot answer for another mesh):
+// - the previous answer's record, whose distance bounds the next query from above;
+// - a local set of leaves: every leaf whose box is within `radius` of `centre`. A query x
+//   whose upper bound u (the distance to the previous answer's triangle) satisfies
+//   |x - centre| + u <= radius has all triangles within u of x in the set (each lies within
+//   |x - centre| + u of the centre), so scanning the set alone finds the exact closest
+//   triangle. Consecutive stroke points are close, so the set, centred a few steps ahead
+//   along the last step, serves several queries before it is gathered again.
+constexpr int kCachedLeafCapacity = 128;
+struct QueryCache {
   uint64_t owner = 0;
-  uint32_t record = 0;
+  uint32_t record = 0;   // previous answer
+  int leaf_count = -1;   // -1: no set
+  Vec3 previous{0.0};    // previous query point
+  Vec3 centre{0.0};
+  double radius = 0.0;
+  // The leaves' boxes (as in their parent node) in groups of 4, and their child codes;
+  // unused slots have empty boxes.
+  alignas(16) float lower[3][kCachedLeafCapacity];
+  alignas(16) float upper[3][kCachedLeafCapacity];
+  uint32_t code[kCachedLeafCapacity];
 };
-thread_local QueryHint t_hint;
+thread_local QueryCache t_cache;
+// The set is centred this many steps ahead of the query and reaches this many steps beyond
+// its bound.
+constexpr double kCacheLeadSteps = 2.0;
+constexpr double kCacheMarginSteps = 1.0;
+struct ClosestSearch;
 std::atomic<uint64_t> g_next_owner{1};
 
 float round_down(double v) {
@@ -222,6 +245,7 @@ struct ProxySignedDistance::Impl {
   double diagonal = 0.0;
   Vec3 centre{0.0};
   float box_pad = 0.0f;
+  double cache_step_limit = 0.0;  // steps at least this long skip the local leaf set
 
   std::vector<TriangleRecord> records;     // in leaf order
   std::vector<uint32_t> record_of_triangle;
@@ -251,6 +275,9 @@ struct ProxySignedDistance::Impl {
 
   // Closest record to x and its squared distance.
   uint32_t closest_record(const Vec3& x, double& best2) const;
+  uint32_t traverse(ClosestSearch& search) const;
+  void prefetch_leaf(uint32_t code) const;
+  bool gather_leaves(const Vec3& c, double radius, QueryCache& cache) const;
   uint32_t closest_record_embree(const Vec3& x, double& best2) const;
   double winding_number(const Vec3& x) const;
   ClosestPoint closest_point(const Vec3& x) const;
@@ -462,6 +489,18 @@ void ProxySignedDistance::Impl::build_hierarchy() {
   }
   records.swap(sorted);
 
+  // Steps longer than a typical leaf would gather sets too large to pay off.
+  double leaf_diagonals = 0.0;
+  size_t leaf_count = 0;
+  for (const BvhNode& node : nodes)
+    for (int i = 0; i < 4; ++i)
+      if ((node.child[i] & kLeafBit) && (node.child[i] & 7u)) {
+        leaf_diagonals += glm::length(Vec3(node.upper[0][i] - node.lower[0][i], node.upper[1][i] - node.lower[1][i],
+                                           node.upper[2][i] - node.lower[2][i]));
+        ++leaf_count;
+      }
+  cache_step_limit = leaf_count ? leaf_diagonals / double(leaf_count) : 0.0;
+
   // Dipoles bottom-up: children are flattened after their parent, so walk the nodes backwards.
   for (size_t ni = nodes.size(); ni-- > 0;) {
     const BvhNode& node = nodes[ni];
@@ -540,65 +579,99 @@ void ProxySignedDistance::Impl::build_embree_scene() {
   rtcCommitScene(scene);
 }
 
-uint32_t ProxySignedDistance::Impl::closest_record(const Vec3& x, double& best2) const {
-  // Upper bound from the previous query's triangle (or the first record).
-  uint32_t best = t_hint.owner == owner ? t_hint.record : 0u;
-  best2 = triangle_distance2(records[best], x);
+namespace {
 
-  const Vec3 local = x - centre;
-  const __m128 px = _mm_set1_ps(float(local.x)), py = _mm_set1_ps(float(local.y)),
-               pz = _mm_set1_ps(float(local.z)), zero = _mm_setzero_ps();
-  // Single-precision box distances are compared with a little slack (the boxes are padded).
-  auto prune_limit = [](double d2) { return float(d2 * (1.0 + 1e-5)); };
-  float limit = prune_limit(best2);
-  // Plane distances: slack for the rounding of the point and the planes to single precision.
-  const float plane_slack = float(1e-6 * (glm::length(local) + diagonal));
-  auto plane_prune_limit = [&](double d2) { return float(std::sqrt(d2) * (1.0 + 1e-5)) + plane_slack; };
-  float plane_limit = plane_prune_limit(best2);
+// The state of one closest-triangle search: the point in single precision relative to the
+// mesh's centre for the SIMD box and plane tests, the best record so far and the pruning
+// limits derived from it.
+struct ClosestSearch {
+  const std::vector<TriangleRecord>& records;
+  const std::vector<LeafPlanes>& leaf_planes;
+  Vec3 x;
+  __m128 px, py, pz;
+  float plane_slack;
+  uint32_t best;
+  double best2;
+  float limit;        // on squared box distances
+  float plane_limit;  // on plane distances
 
+  ClosestSearch(const std::vector<TriangleRecord>& r, const std::vector<LeafPlanes>& planes,
+                const Vec3& point, const Vec3& centre, double diagonal, uint32_t start)
+      : records(r), leaf_planes(planes), x(point), best(start) {
+    const Vec3 local = x - centre;
+    px = _mm_set1_ps(float(local.x)), py = _mm_set1_ps(float(local.y)), pz = _mm_set1_ps(float(local.z));
+    // Plane distances: slack for the rounding of the point and the planes to single precision.
+    plane_slack = float(1e-6 * (glm::length(local) + diagonal));
+    set_best(start, triangle_distance2(records[start], x));
+  }
+  void set_best(uint32_t record, double d2) {
+    best = record, best2 = d2;
+    // Single-precision box distances are compared with a little slack (the boxes are padded).
+    limit = float(d2 * (1.0 + 1e-5));
+    plane_limit = float(std::sqrt(d2) * (1.0 + 1e-5)) + plane_slack;
+  }
+
+  // Squared distances from the point to four boxes (SoA: lower[axis][i], upper[axis][i]).
+  __m128 box_distance2(const float* lx, const float* ly, const float* lz, const float* ux,
+                       const float* uy, const float* uz) const {
+    const __m128 zero = _mm_setzero_ps();
+    const __m128 dx = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(lx), px), _mm_sub_ps(px, _mm_load_ps(ux))), zero);
+    const __m128 dy = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(ly), py), _mm_sub_ps(py, _mm_load_ps(uy))), zero);
+    const __m128 dz = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(lz), pz), _mm_sub_ps(pz, _mm_load_ps(uz))), zero);
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+  }
+
+  // The leaf's triangles whose planes are nearer than the best so far (with slack for single
+  // precision; the plane distance bounds the triangle distance from below) are tested exactly.
+  void test_leaf(uint32_t first) {
+    const LeafPlanes& planes = leaf_planes[first / 4];
+    const __m128 plane = _mm_sub_ps(
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(planes.normal[0]), px),
+                              _mm_mul_ps(_mm_load_ps(planes.normal[1]), py)),
+                   _mm_mul_ps(_mm_load_ps(planes.normal[2]), pz)),
+        _mm_load_ps(planes.offset));
+    const __m128 plane_abs = _mm_andnot_ps(_mm_set1_ps(-0.0f), plane);
+    int mask = _mm_movemask_ps(_mm_cmplt_ps(plane_abs, _mm_set1_ps(plane_limit)));
+    while (mask) {
+      const uint32_t i = first + uint32_t(__builtin_ctz(unsigned(mask)));
+      mask &= mask - 1;
+      const double d2 = triangle_distance2(records[i], x);
+      if (d2 < best2) set_best(i, d2);
+    }
+  }
+};
+
+}  // namespace
+
+void ProxySignedDistance::Impl::prefetch_leaf(uint32_t code) const {
+  const uint32_t first = (code & ~kLeafBit) >> 3;
+  _mm_prefetch(reinterpret_cast<const char*>(&leaf_planes[first / 4]), _MM_HINT_T0);
+  // And its triangle records: strokes keep reaching new triangles at their front, whose
+  // records are not in cache (the loads of records were the hottest instructions).
+  const char* leaf_records = reinterpret_cast<const char*>(&records[first]);
+  for (int line = 0; line < int((code & 7u) * sizeof(TriangleRecord) / 64); ++line)
+    _mm_prefetch(leaf_records + 64 * line, _MM_HINT_T0);
+}
+
+uint32_t ProxySignedDistance::Impl::traverse(ClosestSearch& search) const {
   uint32_t stack_code[128];
   float stack_d2[128];
   int top = 0;
   stack_code[top] = 0, stack_d2[top] = 0.0f, ++top;
   while (top > 0) {
     --top;
-    if (stack_d2[top] >= limit) continue;
+    if (stack_d2[top] >= search.limit) continue;
     const uint32_t code = stack_code[top];
     if (code & kLeafBit) {
-      const uint32_t first = (code & ~kLeafBit) >> 3;
-      // Plane distances of the four triangles at once; only those nearer than the best so far
-      // (with slack for single precision) are tested exactly.
-      const LeafPlanes& planes = leaf_planes[first / 4];
-      const __m128 plane = _mm_sub_ps(
-          _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(planes.normal[0]), px),
-                                _mm_mul_ps(_mm_load_ps(planes.normal[1]), py)),
-                     _mm_mul_ps(_mm_load_ps(planes.normal[2]), pz)),
-          _mm_load_ps(planes.offset));
-      const __m128 plane_abs = _mm_andnot_ps(_mm_set1_ps(-0.0f), plane);
-      int mask = _mm_movemask_ps(_mm_cmplt_ps(plane_abs, _mm_set1_ps(plane_limit)));
-      while (mask) {
-        const uint32_t i = first + uint32_t(__builtin_ctz(unsigned(mask)));
-        mask &= mask - 1;
-        const double d2 = triangle_distance2(records[i], x);
-        if (d2 < best2) {
-          best2 = d2, best = i, limit = prune_limit(d2);
-          plane_limit = plane_prune_limit(d2);
-        }
-      }
+      search.test_leaf((code & ~kLeafBit) >> 3);
       continue;
     }
     const BvhNode& node = nodes[code];
-    // Squared distance from the point to the four child boxes.
-    const __m128 dx = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lower[0]), px),
-                                            _mm_sub_ps(px, _mm_load_ps(node.upper[0]))), zero);
-    const __m128 dy = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lower[1]), py),
-                                            _mm_sub_ps(py, _mm_load_ps(node.upper[1]))), zero);
-    const __m128 dz = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lower[2]), pz),
-                                            _mm_sub_ps(pz, _mm_load_ps(node.upper[2]))), zero);
-    const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    const __m128 d2 = search.box_distance2(node.lower[0], node.lower[1], node.lower[2],
+                                           node.upper[0], node.upper[1], node.upper[2]);
     alignas(16) float child_d2[4];
     _mm_store_ps(child_d2, d2);
-    int mask = _mm_movemask_ps(_mm_cmplt_ps(d2, _mm_set1_ps(limit)));
+    int mask = _mm_movemask_ps(_mm_cmplt_ps(d2, _mm_set1_ps(search.limit)));
     // Push the children that may hold a closer triangle, farthest first (popped last).
     const int first_push = top;
     while (mask) {
@@ -613,27 +686,118 @@ uint32_t ProxySignedDistance::Impl::closest_record(const Vec3& x, double& best2)
       // Start loading what the child will read while the nearer ones are visited.
       const uint32_t child = node.child[i];
       if (child & kLeafBit) {
-        const uint32_t leaf_first = (child & ~kLeafBit) >> 3;
-        _mm_prefetch(reinterpret_cast<const char*>(&leaf_planes[leaf_first / 4]), _MM_HINT_T0);
-        // And its triangle records: strokes keep reaching new triangles at their front, whose
-        // records are not in cache (the loads of records were the hottest instructions).
-        const char* leaf_records = reinterpret_cast<const char*>(&records[leaf_first]);
-        for (int line = 0; line < int((child & 7u) * sizeof(TriangleRecord) / 64); ++line)
-          _mm_prefetch(leaf_records + 64 * line, _MM_HINT_T0);
+        prefetch_leaf(child);
       } else {
         _mm_prefetch(reinterpret_cast<const char*>(&nodes[child]), _MM_HINT_T0);
         _mm_prefetch(reinterpret_cast<const char*>(&nodes[child]) + 64, _MM_HINT_T0);
       }
     }
   }
-  t_hint.owner = owner;
-  t_hint.record = best;
-  return best;
+  return search.best;
+}
+
+bool ProxySignedDistance::Impl::gather_leaves(const Vec3& c, double radius, QueryCache& cache) const {
+  const Vec3 local = c - centre;
+  const __m128 px = _mm_set1_ps(float(local.x)), py = _mm_set1_ps(float(local.y)),
+               pz = _mm_set1_ps(float(local.z)), zero = _mm_setzero_ps();
+  // Every leaf whose (padded, outward-rounded) box is within radius is kept: slack for the
+  // point's rounding to single precision and the arithmetic below.
+  const double reach = radius * (1.0 + 1e-5) + 1e-6 * (glm::length(local) + diagonal);
+  const __m128 limit = _mm_set1_ps(float(reach * reach * (1.0 + 1e-5)));
+  int count = 0;
+  uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const BvhNode& node = nodes[stack[--top]];
+    const __m128 dx = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lower[0]), px),
+                                            _mm_sub_ps(px, _mm_load_ps(node.upper[0]))), zero);
+    const __m128 dy = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lower[1]), py),
+                                            _mm_sub_ps(py, _mm_load_ps(node.upper[1]))), zero);
+    const __m128 dz = _mm_max_ps(_mm_max_ps(_mm_sub_ps(_mm_load_ps(node.lower[2]), pz),
+                                            _mm_sub_ps(pz, _mm_load_ps(node.upper[2]))), zero);
+    const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    int mask = _mm_movemask_ps(_mm_cmple_ps(d2, limit));
+    while (mask) {
+      const int i = __builtin_ctz(unsigned(mask));
+      mask &= mask - 1;
+      const uint32_t child = node.child[i];
+      if (!(child & kLeafBit)) {
+        _mm_prefetch(reinterpret_cast<const char*>(&nodes[child]), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(&nodes[child]) + 64, _MM_HINT_T0);
+        stack[top++] = child;
+        continue;
+      }
+      if (count == kCachedLeafCapacity) return false;
+      prefetch_leaf(child);
+      for (int axis = 0; axis < 3; ++axis)
+        cache.lower[axis][count] = node.lower[axis][i], cache.upper[axis][count] = node.upper[axis][i];
+      cache.code[count++] = child;
+    }
+  }
+  cache.leaf_count = count;
+  for (int k = count; k % 4; ++k) {  // empty boxes never pass
+    for (int axis = 0; axis < 3; ++axis)
+      cache.lower[axis][k] = std::numeric_limits<float>::infinity(),
+      cache.upper[axis][k] = -std::numeric_limits<float>::infinity();
+    cache.code[k] = kLeafBit;
+  }
+  cache.centre = c;
+  cache.radius = radius;
+  return true;
+}
+
+uint32_t ProxySignedDistance::Impl::closest_record(const Vec3& x, double& best2) const {
+  QueryCache& cache = t_cache;
+  if (cache.owner != owner) {
+    cache.owner = owner;
+    cache.record = 0;
+    cache.leaf_count = -1;
+    cache.previous = x;
+  }
+  // Upper bound from the previous query's triangle.
+  ClosestSearch search(records, leaf_planes, x, centre, diagonal, cache.record);
+  const double bound = std::sqrt(search.best2);
+  bool local = cache.leaf_count >= 0 && glm::length(x - cache.centre) + bound <= cache.radius;
+  if (!local) {
+    // Gather a new set around a point ahead along the last step, reaching a few steps beyond
+    // the current query's bound; only for steps short against the leaves.
+    const Vec3 step = x - cache.previous;
+    const double step_length = glm::length(step);
+    cache.leaf_count = -1;
+    if (step_length > 0.0 && step_length < cache_step_limit) {
+      const Vec3 c = x + kCacheLeadSteps * step;
+      const double radius = kCacheLeadSteps * step_length + bound + kCacheMarginSteps * step_length;
+      local = gather_leaves(c, radius, cache);
+    }
+  }
+  cache.previous = x;
+  if (local) {
+    // The leaves whose boxes are nearer than the bound, all at once, then their triangles.
+    const __m128 limit = _mm_set1_ps(search.limit);
+    uint64_t leaves[kCachedLeafCapacity / 64] = {};
+    for (int g = 0; g < cache.leaf_count; g += 4) {
+      const __m128 d2 = search.box_distance2(&cache.lower[0][g], &cache.lower[1][g], &cache.lower[2][g],
+                                             &cache.upper[0][g], &cache.upper[1][g], &cache.upper[2][g]);
+      leaves[g / 64] |= uint64_t(_mm_movemask_ps(_mm_cmplt_ps(d2, limit))) << (g % 64);
+    }
+    for (int w = 0; w < (cache.leaf_count + 63) / 64; ++w)
+      while (leaves[w]) {
+        const int i = 64 * w + __builtin_ctzll(leaves[w]);
+        leaves[w] &= leaves[w] - 1;
+        search.test_leaf((cache.code[i] & ~kLeafBit) >> 3);
+      }
+  } else {
+    traverse(search);
+  }
+  cache.record = search.best;
+  best2 = search.best2;
+  return search.best;
 }
 
 uint32_t ProxySignedDistance::Impl::closest_record_embree(const Vec3& x, double& best2) const {
   EmbreeQueryState state{&records, &record_of_triangle, x, 0.0, 0u};
-  state.best = t_hint.owner == owner ? t_hint.record : 0u;
+  state.best = t_cache.owner == owner ? t_cache.record : 0u;
   state.best2 = triangle_distance2(records[state.best], x);
   RTCPointQuery query;
   query.x = float(x.x), query.y = float(x.y), query.z = float(x.z), query.time = 0.0f;
@@ -641,8 +805,8 @@ uint32_t ProxySignedDistance::Impl::closest_record_embree(const Vec3& x, double&
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
   rtcPointQuery(scene, &query, &context, nullptr, &state);
-  t_hint.owner = owner;
-  t_hint.record = state.best;
+  if (t_cache.owner != owner) t_cache.owner = owner, t_cache.leaf_count = -1;
+  t_cache.record = state.best;
   best2 = state.best2;
   return state.best;
 }

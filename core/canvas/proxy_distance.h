@@ -17,7 +17,10 @@
 // (rtcBuildBVH, SAH) and traversed here, nearest child first, with per-triangle data
 // precomputed for Ericson's closest-point-on-triangle test; each thread remembers the
 // triangle of its previous query, whose distance bounds the next one (strokes query runs of
-// nearby points). Embree's own rtcPointQuery is kept as a reference method.
+// nearby points), and the set of leaves within a radius of a point a few steps ahead of its
+// previous queries: a query whose bound ball lies inside that radius scans the set instead of
+// traversing the tree (the answer is the same exact closest point). Embree's own rtcPointQuery
+// is kept as a reference method.
 #include "canvas/canvas_field.h"
 #include "canvas/proxy_mesh.h"
 
