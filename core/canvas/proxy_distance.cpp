@@ -212,9 +212,9 @@ struct QueryCache {
   double radius = 0.0;
   // The leaves' boxes (as in their parent node) in groups of 4, and their child codes;
   // unused slots have empty boxes.
-  alignas(16) float lower[3][kCachedLeafCapacity];
-  alignas(16) float upper[3][kCachedLeafCapacity];
-  uint32_t code[kCachedLeafCapacity];
+  alignas(16) float lower[3][kCachedLeafCapacity] = {};
+  alignas(16) float upper[3][kCachedLeafCapacity] = {};
+  uint32_t code[kCachedLeafCapacity] = {};
 };
 thread_local QueryCache t_cache;
 // The set is centred this many steps ahead of the query and reaches this many steps beyond
@@ -632,6 +632,8 @@ struct ClosestSearch {
         _mm_load_ps(planes.offset));
     const __m128 plane_abs = _mm_andnot_ps(_mm_set1_ps(-0.0f), plane);
     int mask = _mm_movemask_ps(_mm_cmplt_ps(plane_abs, _mm_set1_ps(plane_limit)));
+    // The best so far (usually the previous query's triangle, in the nearest leaf) is known.
+    if (best - first < 4u) mask &= ~(1 << (best - first));
     while (mask) {
       const uint32_t i = first + uint32_t(__builtin_ctz(unsigned(mask)));
       mask &= mask - 1;
