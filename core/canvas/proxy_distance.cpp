@@ -219,8 +219,8 @@ struct QueryCache {
 thread_local QueryCache t_cache;
 // The set is centred this many steps ahead of the query and reaches this many steps beyond
 // its bound.
-constexpr double kCacheLeadSteps = 2.0;
-constexpr double kCacheMarginSteps = 1.0;
+constexpr double kCacheLeadSteps = 1.5;
+constexpr double kCacheMarginSteps = 0.5;
 struct ClosestSearch;
 std::atomic<uint64_t> g_next_owner{1};
 
