@@ -409,9 +409,9 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
       }
       w.readers[i] = readers;
     }
-    mark_visible_times(w.times, time_step, w.readers.data());
+    mark_visible_times(w.times, w.readers.data());
   } else {
-    mark_visible_times(w.times, time_step);
+    mark_visible_times(w.times);
   }
   // Surface properties only where an effect will read them. Consecutive fragments of a segment
   // share their cut: the right end of one is the left end of the next, evaluated once.

@@ -452,8 +452,7 @@ void mark_hidden_in_cell(std::vector<FragmentTimes>& fragments, const int* first
 }
 }  // namespace
 
-void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step,
-                        const uint8_t* candidates) {
+void mark_visible_times(std::vector<FragmentTimes>& fragments, const uint8_t* candidates) {
   const size_t n = fragments.size();
   if (n == 0) return;
   if (n <= 64) {
@@ -554,7 +553,7 @@ void mark_visible_fragments(std::vector<TraceFragment>& fragments, double time_s
     t.cell = std::floor(f.center.time / time_step);
     times.push_back(t);
   }
-  mark_visible_times(times, time_step);
+  mark_visible_times(times);
   for (size_t i = 0; i < fragments.size(); ++i) fragments[i].visible = times[i].visible;
 }
 

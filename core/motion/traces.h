@@ -108,11 +108,11 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
                           double needed_end = std::numeric_limits<double>::infinity(),
                           const TimeCellSet* cells = nullptr);
 
-// Sets `visible` as mark_visible_fragments does, the time cells being the fragments' `cell`
-// (time_step is not read). `candidates`, if given, holds one byte per
-// fragment: only those with a nonzero byte get their visibility computed (the others, which no
-// effect will read, stay visible = true); every fragment may still hide a candidate.
-void mark_visible_times(std::vector<FragmentTimes>& fragments, double time_step,
+// Sets `visible` as mark_visible_fragments does, the time cells being the fragments' `cell`.
+// `candidates`, if given, holds one byte per fragment: only those with a nonzero byte get
+// their visibility computed (the others, which no effect will read, stay visible = true);
+// every fragment may still hide a candidate.
+void mark_visible_times(std::vector<FragmentTimes>& fragments,
                         const uint8_t* candidates = nullptr);
 
 // The surface properties a reader of trace points may skip: time, depth, position, normal and

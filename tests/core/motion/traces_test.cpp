@@ -196,8 +196,8 @@ TEST(Traces, VisibilityIsTheNearestSurfaceAtTheCenterWithinEachCell) {
       std::vector<uint8_t> candidates(fragments.size());
       for (uint8_t& c : candidates) c = uniform() < 0.5;
       std::vector<FragmentTimes> all = fragments, some = fragments;
-      mark_visible_times(all, step);
-      mark_visible_times(some, step, candidates.data());
+      mark_visible_times(all);
+      mark_visible_times(some, candidates.data());
       int hidden = 0;
       for (size_t a = 0; a < fragments.size(); ++a) {
         const FragmentTimes& f = fragments[a];
