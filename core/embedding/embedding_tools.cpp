@@ -201,12 +201,14 @@ constexpr double kMissSampleStepTolerance = 2e-3;
 constexpr double kModelSurpriseTolerance = 2e-5;
 
 // Minimises E over the free depths from `t` with the level term on the field model of
-// ray_field_model.h: the model starts from the samples of the points' traces; each round
-// minimises E on it (no field queries), the step scaled back where a point would move by more
-// than kSampleRoundTrust of the mean depth, and samples the field where a point with a level weight ended farther than
-// kSampleStepTolerance from its samples. It stops when no point did (there model and field
-// agree) or after kMaxSampleRounds rounds. A field query per point and round instead of one
-// per point and L-BFGS evaluation.
+// ray_field_model.h. The model starts from the samples of the points' traces. Each round
+// minimises E on it (no field queries), scales the step back where a point would move by more
+// than kSampleRoundTrust of the mean depth, and samples the field where a point with a level
+// weight ended farther than kSampleStepTolerance (kMissSampleStepTolerance off the
+// silhouette) from its samples. It stops when no point needed a sample (there model and field
+// agree), when the round converged and the model predicted every new sample within
+// kModelSurpriseTolerance, or after kMaxSampleRounds rounds: a field query per point and round
+// instead of one per point and L-BFGS evaluation.
 std::vector<double> solve_depths_on_samples(const CanvasField& field,
                                             const std::vector<StrokeSample>& samples,
                                             std::vector<double> t, const std::vector<bool>& free,
@@ -269,12 +271,16 @@ std::vector<double> solve_depths_on_samples(const CanvasField& field,
                                 (samples[lo + k].trace.hit ? hit_tolerance : miss_tolerance)) {
         double predicted = 0.0, predicted_slope = 0.0;
         model.evaluate(k, window_t[k], &predicted, &predicted_slope);
-        model.sample(field, k, rays[k], window_t[k]), ++queries, sampled = true;
-        double value = 0.0, slope = 0.0;
-        model.evaluate(k, window_t[k], &value, &slope);
+        const double value = model.sample(field, k, rays[k], window_t[k]);
+        ++queries, sampled = true;
+        // (A non-finite value is not added to the model, and max() ignores it here too.)
         largest_surprise = std::max(largest_surprise, std::abs(value - predicted));
       }
-    if (!sampled || (iterations < round_solver.max_iterations && largest <= trust && largest_surprise <= kModelSurpriseTolerance * distance)) break;
+    // Done when no point needed a sample, or when this round's L-BFGS converged within the
+    // trust step and the model foresaw every new sample.
+    const bool converged = iterations < round_solver.max_iterations && largest <= trust &&
+                           largest_surprise <= kModelSurpriseTolerance * distance;
+    if (!sampled || converged) break;
   }
   std::copy(window_t.begin(), window_t.end(), t.begin() + long(lo));
   stats->field_queries += queries;

@@ -15,9 +15,10 @@ void RayFieldModel::add(size_t ray, const RaySample& sample) {
   else s.insert(at, sample);
 }
 
-void RayFieldModel::sample(const CanvasField& field, size_t index, const ViewRay& ray, double t) {
+double RayFieldModel::sample(const CanvasField& field, size_t index, const ViewRay& ray, double t) {
   const FieldSample s = field.sample(ray.at(t));
   add(index, {t, s.value, glm::dot(s.gradient, ray.direction)});
+  return s.value;
 }
 
 namespace {

@@ -26,8 +26,8 @@ class RayFieldModel {
 
   // Adds a sample of ray i (kept sorted by t; non-finite values are ignored).
   void add(size_t ray, const RaySample& sample);
-  // Queries the field at o + t d of `ray` and adds the sample.
-  void sample(const CanvasField& field, size_t index, const ViewRay& ray, double t);
+  // Queries the field at o + t d of `ray`, adds the sample and returns its value f.
+  double sample(const CanvasField& field, size_t index, const ViewRay& ray, double t);
 
   size_t sample_count(size_t ray) const { return samples_[ray].size(); }
   // |t - the nearest sample's t| on ray i (infinite without samples).
