@@ -79,28 +79,24 @@ unsigned effect_trace_fields(const MotionEffect& e) {
   return fields;
 }
 
-namespace {
-inline double weight_at(const MotionEffect& e, double time) {
+double blur_weight(const MotionEffect& e, double time) {
   if (!(time >= e.time_begin && time <= e.time_end) || e.weights.size() < 2) return 0.0;
   const double x = (time - e.time_begin) / (e.time_end - e.time_begin) * double(e.weights.size() - 1);
   const size_t i = std::min(size_t(x), e.weights.size() - 2);
   const double f = x - double(i);
   return (1 - f) * e.weights[i] + f * e.weights[i + 1];
 }
-}  // namespace
-
-double blur_weight(const MotionEffect& e, double time) { return weight_at(e, time); }
 
 double blur_weight_integral(const MotionEffect& e, double a, double b) {
   a = std::max(a, e.time_begin), b = std::min(b, e.time_end);
   if (!(b > a) || e.weights.size() < 2) return 0.0;
   // Trapezoids between the curve's knots, which are the only places its slope changes.
   const double knot_step = (e.time_end - e.time_begin) / double(e.weights.size() - 1);
-  double sum = 0.0, t = a, weight_t = weight_at(e, a);
+  double sum = 0.0, t = a, weight_t = blur_weight(e, a);
   while (t < b) {
     const double next_knot = e.time_begin + (std::floor((t - e.time_begin) / knot_step) + 1.0) * knot_step;
     const double u = std::min(b, next_knot > t ? next_knot : t + knot_step);
-    const double weight_u = weight_at(e, u);
+    const double weight_u = blur_weight(e, u);
     sum += 0.5 * (weight_t + weight_u) * (u - t);
     t = u, weight_t = weight_u;
   }
