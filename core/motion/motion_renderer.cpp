@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 namespace impasto {
 
@@ -26,9 +27,8 @@ std::pair<int, int> intervals_covering(const TimeAggregateObject& tao, double be
           tao.interval_at(std::min(end, tao.time_end()))};
 }
 
-// The per-thread buffers of one ray, and of the pixel's needs.
+// The per-thread buffers of one ray.
 struct RayWorkspace {
-  std::vector<TaoHit> hits;
   std::vector<std::vector<TraceSegment>> segments;  // per object
   std::vector<FragmentTimes> times;
   // Per entry of `times`: bit 0 set when an active effect reads it if it is visible, bit 1
@@ -42,8 +42,14 @@ struct RayWorkspace {
   std::vector<TraceFragment> fragments;
   size_t fragment_count = 0;
   std::vector<CoverageFragment> emitted;
-  std::vector<std::pair<int, int>> intervals;  // per object, this pixel's
-  std::vector<uint8_t> active;                 // per effect (flat), this pixel's
+};
+
+// What the effects need at one pixel (pixel_needs): the times [begin, end] that they read,
+// per object the sample intervals covering them, and per effect (flat) whether it can emit.
+struct PixelNeeds {
+  double begin = 0.0, end = -1.0;
+  std::vector<std::pair<int, int>> intervals;
+  std::vector<uint8_t> active;
 };
 }  // namespace
 
@@ -273,7 +279,6 @@ void camera_ray(const Camera& camera, const Vec2& pixel, Vec3& origin, Vec3& dir
 
 struct NeededTimes {
   double begin, end;
-  const std::vector<std::pair<int, int>>& intervals;
   const std::vector<bool>& include_occluded;  // per object: some effect reads hidden fragments
   // Null: every fragment of the needed cells is kept (hidden ones without surface properties
   // unless their object reads them), with every field. Else, one byte per effect of every
@@ -360,10 +365,37 @@ const TimeCellSet* read_cells(const std::vector<MotionObject>& objects, double t
   return &w.cells;
 }
 
+// Every object's hits along the view rays through `count` (1 to kPacketRays) full-frame pixel
+// coordinates, ray i over the sample intervals (*intervals[i])[k] of object k, traced as one
+// packet per object: (*hits[i])[k].
+void trace_objects(const Camera& camera,
+                   const std::vector<std::unique_ptr<TaoIntersector>>& intersectors,
+                   const Vec2* pixels, const std::vector<std::pair<int, int>>* const* intervals,
+                   int count, std::vector<std::vector<TaoHit>>* const* hits) {
+  TaoRay rays[TaoIntersector::kPacketRays];
+  for (int i = 0; i < count; ++i) {
+    Vec3 origin, direction;
+    camera_ray(camera, pixels[i], origin, direction);
+    rays[i] = {origin, direction, camera.clip_start(), camera.clip_end()};
+    hits[i]->resize(intersectors.size());
+  }
+  for (size_t k = 0; k < intersectors.size(); ++k) {
+    std::vector<TaoHit>* object_hits[TaoIntersector::kPacketRays];
+    for (int i = 0; i < count; ++i) {
+      std::tie(rays[i].first_interval, rays[i].last_interval) = (*intervals[i])[k];
+      object_hits[i] = &(*hits[i])[k];
+      object_hits[i]->clear();
+    }
+    intersectors[k]->intersect_packet(rays, count, object_hits);
+  }
+}
+
+// The fragments of the view ray through `pixel` from its hits (trace_objects; per object), in
+// w.fragments[0, w.fragment_count); `direction` gets the ray's direction.
 void collect_fragments(const Camera& camera, const std::vector<MotionObject>& objects,
-                       const std::vector<std::unique_ptr<TaoIntersector>>& intersectors,
                        double time_step, const NeededTimes& needed, const Vec2& pixel,
-                       RayWorkspace& w, Vec3& direction) {
+                       const std::vector<std::vector<TaoHit>>& hits, RayWorkspace& w,
+                       Vec3& direction) {
   Vec3 origin;
   camera_ray(camera, pixel, origin, direction);
   w.fragment_count = 0;
@@ -371,13 +403,7 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
   w.segments.resize(objects.size());
   for (size_t k = 0; k < objects.size(); ++k) {
     w.segments[k].clear();
-    const auto [first_interval, last_interval] = needed.intervals[k];
-    if (first_interval > last_interval) continue;
-    w.hits.clear();
-    intersectors[k]->intersect_all(origin, direction, camera.clip_start(), camera.clip_end(),
-                                   w.hits, first_interval, last_interval);
-    if (w.hits.empty()) continue;
-    build_trace_segments(*objects[k].tao, w.hits, w.segments[k]);
+    if (!hits[k].empty()) build_trace_segments(*objects[k].tao, hits[k], w.segments[k]);
   }
   // Only the time cells where an active effect may read a fragment are resampled: visibility
   // compares the fragments of one cell only, so those of other cells never matter.
@@ -440,40 +466,45 @@ std::vector<TraceFragment> MotionRenderer::trace_fragments(const Vec2& pixel) co
   if (intersectors_.size() != objects_.size())
     throw std::logic_error("MotionRenderer::prepare() must run first");
   RayWorkspace w;
+  std::vector<std::vector<TaoHit>> hits;
+  std::vector<std::vector<TaoHit>>* const out = &hits;
+  const std::vector<std::pair<int, int>>* const intervals = &needed_intervals_;
+  trace_objects(camera_, intersectors_, &pixel, &intervals, 1, &out);
   Vec3 direction;
-  collect_fragments(camera_, objects_, intersectors_, time_step_,
-                    {needed_begin_, needed_end_, needed_intervals_, include_occluded_}, pixel, w, direction);
+  collect_fragments(camera_, objects_, time_step_, {needed_begin_, needed_end_, include_occluded_},
+                    pixel, hits, w, direction);
   w.fragments.resize(w.fragment_count);
   return w.fragments;
 }
 
 namespace {
-// Which effects can emit at the full-frame pixel (x, y) (w.active, one byte per effect of every
-// object in order; effects without a mask everywhere, speed lines where their mask says so, all
-// of them outside the window), and the times those read: [begin, end] and per object the
-// intervals covering them (w.intervals). Visibility compares the fragments of every object, so
-// every object is traced over the union of the active effects' times.
+// Which effects can emit at the full-frame pixel (x, y) (needs.active, one byte per effect of
+// every object in order; effects without a mask everywhere, speed lines where their mask says
+// so, all of them outside the window), and the times those read: [begin, end] and per object
+// the intervals covering them. Visibility compares the fragments of every object, so every
+// object is traced over the union of the active effects' times.
 void pixel_needs(const std::vector<MotionObject>& objects,
                  const std::vector<std::vector<uint8_t>>& effect_masks, const PixelRect& window,
-                 int x, int y, RayWorkspace& w, double& begin, double& end) {
+                 int x, int y, PixelNeeds& needs) {
   const bool inside = x >= window.x0 && x < window.x1() && y >= window.y0 && y < window.y1();
   const size_t pixel = inside ? size_t(y - window.y0) * size_t(window.width) + size_t(x - window.x0) : 0;
-  w.active.clear();
-  begin = std::numeric_limits<double>::infinity();
-  end = -begin;
+  needs.active.clear();
+  needs.begin = std::numeric_limits<double>::infinity();
+  needs.end = -needs.begin;
   size_t flat = 0;
   for (const MotionObject& o : objects)
     for (const MotionEffect& e : o.effects) {
       const std::vector<uint8_t>& mask = effect_masks[flat++];
       const bool active = !inside || mask.empty() || mask[pixel] != 0;
-      w.active.push_back(active);
+      needs.active.push_back(active);
       if (!active) continue;
       const auto [b, e_end] = effect_time_range(e);
-      begin = std::min(begin, b);
-      end = std::max(end, e_end);
+      needs.begin = std::min(needs.begin, b);
+      needs.end = std::max(needs.end, e_end);
     }
-  w.intervals.clear();
-  for (const MotionObject& o : objects) w.intervals.push_back(intervals_covering(*o.tao, begin, end));
+  needs.intervals.clear();
+  for (const MotionObject& o : objects)
+    needs.intervals.push_back(intervals_covering(*o.tao, needs.begin, needs.end));
 }
 
 // Runs every object's effect stack on the ray's fragments (grouped by object, in object order);
@@ -509,57 +540,114 @@ std::vector<CoverageFragment> MotionRenderer::coverage_fragments(const Vec2& pix
   if (intersectors_.size() != objects_.size())
     throw std::logic_error("MotionRenderer::prepare() must run first");
   RayWorkspace w;
-  Vec3 direction;
-  double begin, end;
+  PixelNeeds needs;
   pixel_needs(objects_, effect_masks_, grid_.window(), int(std::floor(pixel.x)),
-              int(std::floor(pixel.y)), w, begin, end);
-  collect_fragments(camera_, objects_, intersectors_, time_step_,
-                    {begin, end, w.intervals, include_occluded_, w.active.data(), &effect_triangles_,
-                     &effect_ranges_, &object_fields_},
-                    pixel, w, direction);
+              int(std::floor(pixel.y)), needs);
+  std::vector<std::vector<TaoHit>> hits;
+  std::vector<std::vector<TaoHit>>* const out = &hits;
+  const std::vector<std::pair<int, int>>* const intervals = &needs.intervals;
+  trace_objects(camera_, intersectors_, &pixel, &intervals, 1, &out);
+  Vec3 direction;
+  collect_fragments(camera_, objects_, time_step_,
+                    {needs.begin, needs.end, include_occluded_, needs.active.data(),
+                     &effect_triangles_, &effect_ranges_, &object_fields_},
+                    pixel, hits, w, direction);
   run_effects(objects_, FragmentSpan(w.fragments.data(), w.fragments.data() + w.fragment_count),
-              direction, w.emitted, w.active.data());
+              direction, w.emitted, needs.active.data());
   return w.emitted;
 }
 
 CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
   if (intersectors_.size() != objects_.size())
     throw std::logic_error("MotionRenderer::prepare() must run first");
-  thread_local RayWorkspace w;
+  CoveragePixel p;
+  render_block(x, y, x + 1, y + 1, &p);
+  return p;
+}
+
+namespace {
+// The per-thread buffers of a block of pixels: each pixel's needs, and its rays' sample
+// positions and hits.
+struct BlockWorkspace {
+  PixelNeeds needs[4];
+  std::vector<Vec2> positions;
+  std::vector<int> pixel_of_ray;
+  std::vector<std::vector<TaoHit>> hits[TaoIntersector::kPacketRays];  // per ray of a packet
+  RayWorkspace ray;
+};
+}  // namespace
+
+void MotionRenderer::render_block(int x0, int y0, int x1, int y1, CoveragePixel* out) const {
+  thread_local BlockWorkspace b;
   const int n = rays_per_side_;
-  Vec4 sum(0.0);
-  double depth = kEmptyDepth;
-  double begin, end;
-  pixel_needs(objects_, effect_masks_, grid_.window(), x, y, w, begin, end);
-  if (!(end >= begin)) return {settings_.background, depth};  // no effect can emit here
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const Vec2 pixel(x + (i + 0.5) / n, y + (j + 0.5) / n);
+  const int width = x1 - x0, pixels = width * (y1 - y0);
+  Vec4 sum[4];
+  double depth[4];
+  // Every pixel's rays, pixel by pixel (so that packets hold neighbouring rays: the block's
+  // pixels, or one pixel's sub-pixel rays), each pixel's in row order.
+  b.positions.clear();
+  b.pixel_of_ray.clear();
+  for (int p = 0; p < pixels; ++p) {
+    const int x = x0 + p % width, y = y0 + p / width;
+    sum[p] = Vec4(0.0);
+    depth[p] = kEmptyDepth;
+    pixel_needs(objects_, effect_masks_, grid_.window(), x, y, b.needs[p]);
+    if (!(b.needs[p].end >= b.needs[p].begin)) continue;  // no effect can emit here
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        b.positions.emplace_back(x + (i + 0.5) / n, y + (j + 0.5) / n);
+        b.pixel_of_ray.push_back(p);
+      }
+  }
+  const int ray_count = int(b.positions.size());
+  for (int first = 0; first < ray_count; first += TaoIntersector::kPacketRays) {
+    const int count = std::min(TaoIntersector::kPacketRays, ray_count - first);
+    const std::vector<std::pair<int, int>>* intervals[TaoIntersector::kPacketRays];
+    std::vector<std::vector<TaoHit>>* hits[TaoIntersector::kPacketRays];
+    for (int i = 0; i < count; ++i) {
+      intervals[i] = &b.needs[b.pixel_of_ray[size_t(first + i)]].intervals;
+      hits[i] = &b.hits[i];
+    }
+    trace_objects(camera_, intersectors_, &b.positions[size_t(first)], intervals, count, hits);
+    for (int i = 0; i < count; ++i) {
+      const int p = b.pixel_of_ray[size_t(first + i)];
+      RayWorkspace& w = b.ray;
       Vec3 direction;
-      collect_fragments(camera_, objects_, intersectors_, time_step_,
-                        {begin, end, w.intervals, include_occluded_, w.active.data(),
+      const PixelNeeds& needs = b.needs[p];
+      collect_fragments(camera_, objects_, time_step_,
+                        {needs.begin, needs.end, include_occluded_, needs.active.data(),
                          &effect_triangles_, &effect_ranges_, &object_fields_},
-                        pixel, w, direction);
+                        b.positions[size_t(first + i)], b.hits[i], w, direction);
       w.emitted.clear();
       run_effects(objects_, FragmentSpan(w.fragments.data(), w.fragments.data() + w.fragment_count),
-              direction, w.emitted, w.active.data());
-      const CoveragePixel p = composite_coverage(w.emitted, kEmptyDepth);
-      sum += Vec4(p.rgba);
-      depth = std::min(depth, p.depth);
+                  direction, w.emitted, needs.active.data());
+      const CoveragePixel c = composite_coverage(w.emitted, kEmptyDepth);
+      sum[p] += Vec4(c.rgba);
+      depth[p] = std::min(depth[p], c.depth);
     }
-  const Vec4f rgba(sum / double(n * n));
-  // The background shows through what the effects leave uncovered.
-  return {rgba + (1.0f - rgba.a) * settings_.background, depth};
+  }
+  for (int p = 0; p < pixels; ++p) {
+    const Vec4f rgba(sum[p] / double(n * n));
+    // The background shows through what the effects leave uncovered.
+    out[p] = {rgba + (1.0f - rgba.a) * settings_.background, depth[p]};
+  }
 }
 
 void MotionRenderer::render_tile(int index) {
   const PixelRect tile = grid_.tile(index);
   const PixelRect& w = grid_.window();
-  for (int y = tile.y0; y < tile.y1(); ++y)
-    for (int x = tile.x0; x < tile.x1(); ++x) {
-      const CoveragePixel p = render_pixel(x, y);
-      color_.at(x - w.x0, y - w.y0) = p.rgba;
-      depth_.at(x - w.x0, y - w.y0) = float(p.depth);
+  // Blocks of 2 x 2 pixels, whose rays go through the TAOs together.
+  for (int y0 = tile.y0; y0 < tile.y1(); y0 += 2)
+    for (int x0 = tile.x0; x0 < tile.x1(); x0 += 2) {
+      const int x1 = std::min(x0 + 2, tile.x1()), y1 = std::min(y0 + 2, tile.y1());
+      CoveragePixel block[4];
+      render_block(x0, y0, x1, y1, block);
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+          const CoveragePixel& p = block[(y - y0) * (x1 - x0) + (x - x0)];
+          color_.at(x - w.x0, y - w.y0) = p.rgba;
+          depth_.at(x - w.x0, y - w.y0) = float(p.depth);
+        }
     }
 }
 

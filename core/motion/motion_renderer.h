@@ -80,6 +80,9 @@ class MotionRenderer {
 
  private:
   void render_tile(int index);
+  // Renders the pixels [x0, x1) x [y0, y1) of the full frame (at most 2 x 2) into out (row
+  // by row): their rays go through the TAOs in packets.
+  void render_block(int x0, int y0, int x1, int y1, CoveragePixel* out) const;
 
   Camera camera_;
   std::vector<MotionObject> objects_;

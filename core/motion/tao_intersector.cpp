@@ -34,16 +34,22 @@ struct TaoIntersector::Impl {
 
 namespace {
 
-// The context of one intersect_all call: Embree's context first, so the callbacks can cast.
+// One ray of a packet as the callbacks see it.
+struct RayLane {
+  const TaoRay* ray = nullptr;
+  PatchRay patch_ray{Vec3(0.0), Vec3(0.0)};
+  std::vector<TaoHit>* hits = nullptr;
+  // A sample's triangles are reported when it lies in [first_sample, last_sample], an
+  // interval's patches when it lies in [first_sample, last_sample - 1].
+  int first_sample = 0, last_sample = -1;
+};
+
+// The context of one intersect_packet call: Embree's context first, so the callbacks can cast.
 struct CollectContext {
   RTCIntersectContext context;
   const TimeAggregateObject* tao;
-  Vec3 origin, direction;
-  PatchRay patch_ray;
-  double t_min, t_max;
-  int first_interval, last_interval;
   int chunk_first_sample;  // sample of the chunk scene being traversed (its geometry ID 0)
-  std::vector<TaoHit>* hits;
+  RayLane lanes[TaoIntersector::kPacketRays];
 };
 
 bool count_embree_bytes(void* user, ssize_t bytes, bool /*post*/) {
@@ -54,39 +60,44 @@ bool count_embree_bytes(void* user, ssize_t bytes, bool /*post*/) {
 // Triangle hits reported by Embree (its float test is watertight) are recomputed in double
 // against the same triangle, recorded, and rejected so that traversal goes on.
 void triangle_filter(const RTCFilterFunctionNArguments* args) {
-  if (args->valid[0] == 0) return;
-  args->valid[0] = 0;  // never accept: every primitive along the ray must be visited
   const auto* c = reinterpret_cast<const CollectContext*>(args->context);
   const TimeAggregateObject& tao = *c->tao;
-  const int sample = c->chunk_first_sample + int(RTCHitN_geomID(args->hit, args->N, 0));
-  if (sample < c->first_interval || sample > c->last_interval + 1) return;
-  const int triangle = int(RTCHitN_primID(args->hit, args->N, 0));
-  const auto& t = tao.triangles()[size_t(triangle)];
-  const Vec3& p0 = tao.position(sample, t[0]);
-  const Vec3 e1 = tao.position(sample, t[1]) - p0, e2 = tao.position(sample, t[2]) - p0;
-  // Möller–Trumbore in double precision.
-  const Vec3 pv = glm::cross(c->direction, e2);
-  const double det = glm::dot(e1, pv);
-  double u = RTCHitN_u(args->hit, args->N, 0), v = RTCHitN_v(args->hit, args->N, 0);
-  double distance = RTCRayN_tfar(args->ray, args->N, 0);
-  if (det != 0.0) {
-    const Vec3 tv = c->origin - p0;
-    const Vec3 qv = glm::cross(tv, e1);
-    u = glm::dot(tv, pv) / det;
-    v = glm::dot(c->direction, qv) / det;
-    distance = glm::dot(e2, qv) / det;
-    // Embree decided that the ray hits; near an edge, double precision may land a hair
-    // outside. Keep the point on the triangle.
-    u = std::clamp(u, 0.0, 1.0);
-    v = std::clamp(v, 0.0, 1.0);
-    if (u + v > 1.0) {
-      const double excess = 0.5 * (u + v - 1.0);
-      u -= excess;
-      v -= excess;
+  for (unsigned lane = 0; lane < args->N; ++lane) {
+    if (args->valid[lane] == 0) continue;
+    args->valid[lane] = 0;  // never accept: every primitive along the ray must be visited
+    const RayLane& l = c->lanes[lane];
+    const int sample = c->chunk_first_sample + int(RTCHitN_geomID(args->hit, args->N, lane));
+    if (sample < l.first_sample || sample > l.last_sample) continue;
+    const int triangle = int(RTCHitN_primID(args->hit, args->N, lane));
+    const auto& t = tao.triangles()[size_t(triangle)];
+    const Vec3& p0 = tao.position(sample, t[0]);
+    const Vec3 e1 = tao.position(sample, t[1]) - p0, e2 = tao.position(sample, t[2]) - p0;
+    // Möller–Trumbore in double precision.
+    const Vec3& origin = l.ray->origin;
+    const Vec3& direction = l.ray->direction;
+    const Vec3 pv = glm::cross(direction, e2);
+    const double det = glm::dot(e1, pv);
+    double u = RTCHitN_u(args->hit, args->N, lane), v = RTCHitN_v(args->hit, args->N, lane);
+    double distance = RTCRayN_tfar(args->ray, args->N, lane);
+    if (det != 0.0) {
+      const Vec3 tv = origin - p0;
+      const Vec3 qv = glm::cross(tv, e1);
+      u = glm::dot(tv, pv) / det;
+      v = glm::dot(direction, qv) / det;
+      distance = glm::dot(e2, qv) / det;
+      // Embree decided that the ray hits; near an edge, double precision may land a hair
+      // outside. Keep the point on the triangle.
+      u = std::clamp(u, 0.0, 1.0);
+      v = std::clamp(v, 0.0, 1.0);
+      if (u + v > 1.0) {
+        const double excess = 0.5 * (u + v - 1.0);
+        u -= excess;
+        v -= excess;
+      }
     }
+    if (!(distance > l.ray->t_min && distance < l.ray->t_max)) continue;
+    l.hits->push_back({distance, tao.times()[size_t(sample)], sample, triangle, false, u, v});
   }
-  if (!(distance > c->t_min && distance < c->t_max)) return;
-  c->hits->push_back({distance, tao.times()[size_t(sample)], sample, triangle, false, u, v});
 }
 
 BilinearPatch edge_patch(const TimeAggregateObject& tao, int interval, int edge) {
@@ -111,10 +122,9 @@ void patch_bounds(const RTCBoundsFunctionArguments* args) {
                      float(hi.x), float(hi.y), float(hi.z), 0.0f};
 }
 
-// Both roots of the ray / patch equation are recorded; the ray itself is left untouched so
-// that traversal goes on.
+// Both roots of the ray / patch equation are recorded for every ray of the packet that
+// reached the patch; the rays themselves are left untouched so that traversal goes on.
 void patch_intersect(const RTCIntersectFunctionNArguments* args) {
-  if (args->valid[0] == 0) return;
   const auto* c = reinterpret_cast<const CollectContext*>(args->context);
   const TimeAggregateObject& tao = *c->tao;
   const int edges = tao.edge_count();
@@ -123,14 +133,17 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   const int edge = int(args->primID) - local_interval * edges;
   const int interval =
       static_cast<const PatchChunk*>(args->geometryUserPtr)->first_interval + local_interval;
-  if (interval < c->first_interval || interval > c->last_interval) return;
-  PatchHit found[2];
-  const int n = intersect_bilinear_patch(edge_patch(tao, interval, edge), c->patch_ray,
-                                         c->t_min, c->t_max, found);
+  const BilinearPatch patch = edge_patch(tao, interval, edge);
   const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
-  for (int k = 0; k < n; ++k)
-    c->hits->push_back({found[k].distance, t0 + found[k].r * (t1 - t0),  // Eq. 5.3
-                        interval, edge, true, found[k].r, found[k].s});
+  for (unsigned lane = 0; lane < args->N; ++lane) {
+    const RayLane& l = c->lanes[lane];
+    if (args->valid[lane] == 0 || interval < l.first_sample || interval >= l.last_sample) continue;
+    PatchHit found[2];
+    const int n = intersect_bilinear_patch(patch, l.patch_ray, l.ray->t_min, l.ray->t_max, found);
+    for (int k = 0; k < n; ++k)
+      l.hits->push_back({found[k].distance, t0 + found[k].r * (t1 - t0),  // Eq. 5.3
+                         interval, edge, true, found[k].r, found[k].s});
+  }
 }
 
 void patch_occluded(const RTCOccludedFunctionNArguments*) {}
@@ -222,41 +235,18 @@ size_t TaoIntersector::embree_bytes() const {
          impl_->vertices.capacity() * sizeof(float);
 }
 
-void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, double t_min,
-                                   double t_max, std::vector<TaoHit>& hits, int first_interval,
-                                   int last_interval) const {
-  const size_t first = hits.size();
-  CollectContext c{{}, &tao_, origin, direction, PatchRay(origin, direction), t_min, t_max,
-                   first_interval, last_interval, 0, &hits};
-  rtcInitIntersectContext(&c.context);
-  RTCRayHit rayhit;
-  rayhit.ray.org_x = float(origin.x), rayhit.ray.org_y = float(origin.y),
-  rayhit.ray.org_z = float(origin.z);
-  rayhit.ray.dir_x = float(direction.x), rayhit.ray.dir_y = float(direction.y),
-  rayhit.ray.dir_z = float(direction.z);
-  // Float rounding of the ray: widen Embree's interval; the double tests apply the exact one.
-  rayhit.ray.tnear = float(std::max(0.0, t_min * (1.0 - 1e-5)));
-  rayhit.ray.tfar = t_max < 1e30 ? float(t_max * (1.0 + 1e-5)) : std::numeric_limits<float>::infinity();
-  rayhit.ray.time = 0.0f;
-  rayhit.ray.mask = 0xffffffffu;
-  rayhit.ray.id = 0;
-  rayhit.ray.flags = 0;
-  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  // Intervals [first, last] need the triangles of samples first ... last + 1.
-  first_interval = std::max(first_interval, 0);
-  last_interval = std::min(last_interval, tao_.sample_count() - 2);
-  const int first_chunk = first_interval / kChunkSamples;
-  const int last_chunk = first_interval <= last_interval ? (last_interval + 1) / kChunkSamples : -1;
-  for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
-    c.chunk_first_sample = chunk * kChunkSamples;
-    rtcIntersect1(impl_->triangle_chunks[size_t(chunk)], &c.context, &rayhit);
-    rtcIntersect1(impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &rayhit);
-  }
+namespace {
 
-  // A primitive referenced from several BVH leaves reports the same hit more than once, with
-  // the same distance (the same double computation): adjacent after sorting.
+// Embree's float interval of a ray: widened by the float rounding of the ray; the double
+// tests apply the exact one.
+float embree_tnear(const TaoRay& ray) { return float(std::max(0.0, ray.t_min * (1.0 - 1e-5))); }
+float embree_tfar(const TaoRay& ray) {
+  return ray.t_max < 1e30 ? float(ray.t_max * (1.0 + 1e-5)) : std::numeric_limits<float>::infinity();
+}
+
+// A primitive referenced from several BVH leaves reports the same hit more than once, with
+// the same distance (the same double computation): adjacent after sorting.
+void sort_and_deduplicate(std::vector<TaoHit>& hits, size_t first) {
   std::sort(hits.begin() + long(first), hits.end(), [](const TaoHit& x, const TaoHit& y) {
     if (x.distance != y.distance) return x.distance < y.distance;
     if (x.on_patch != y.on_patch) return x.on_patch < y.on_patch;
@@ -265,6 +255,88 @@ void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, do
     return x.time < y.time;
   });
   hits.erase(std::unique(hits.begin() + long(first), hits.end()), hits.end());
+}
+
+}  // namespace
+
+void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, double t_min,
+                                   double t_max, std::vector<TaoHit>& hits, int first_interval,
+                                   int last_interval) const {
+  const TaoRay ray{origin, direction, t_min, t_max, first_interval, last_interval};
+  std::vector<TaoHit>* const out = &hits;
+  intersect_packet(&ray, 1, &out);
+}
+
+void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
+                                      std::vector<TaoHit>* const* hits) const {
+  if (count < 1 || count > kPacketRays)
+    throw std::invalid_argument("TaoIntersector::intersect_packet: 1 to " +
+                                std::to_string(kPacketRays) + " rays, not " + std::to_string(count));
+  CollectContext c{{}, &tao_, 0, {}};
+  rtcInitIntersectContext(&c.context);
+  size_t first_hit[kPacketRays] = {};
+  alignas(16) int valid[kPacketRays] = {};
+  int first_chunk = std::numeric_limits<int>::max(), last_chunk = -1;
+  for (int i = 0; i < count; ++i) {
+    const TaoRay& ray = rays[i];
+    // Intervals [first, last] need the triangles of samples first ... last + 1.
+    const int first_interval = std::max(ray.first_interval, 0);
+    const int last_interval = std::min(ray.last_interval, tao_.sample_count() - 2);
+    c.lanes[i] = {&ray, PatchRay(ray.origin, ray.direction), hits[i], first_interval,
+                  last_interval + 1};
+    first_hit[i] = hits[i]->size();
+    if (first_interval > last_interval) continue;
+    valid[i] = -1;
+    first_chunk = std::min(first_chunk, first_interval / kChunkSamples);
+    last_chunk = std::max(last_chunk, (last_interval + 1) / kChunkSamples);
+  }
+  if (count == 1) {
+    // One ray alone is faster through Embree's single-ray traversal.
+    const TaoRay& ray = rays[0];
+    RTCRayHit single;
+    single.ray.org_x = float(ray.origin.x), single.ray.org_y = float(ray.origin.y),
+    single.ray.org_z = float(ray.origin.z);
+    single.ray.dir_x = float(ray.direction.x), single.ray.dir_y = float(ray.direction.y),
+    single.ray.dir_z = float(ray.direction.z);
+    single.ray.tnear = embree_tnear(ray);
+    single.ray.tfar = embree_tfar(ray);
+    single.ray.time = 0.0f;
+    single.ray.mask = 0xffffffffu;
+    single.ray.id = 0;
+    single.ray.flags = 0;
+    single.hit.geomID = single.hit.primID = single.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
+      c.chunk_first_sample = chunk * kChunkSamples;
+      rtcIntersect1(impl_->triangle_chunks[size_t(chunk)], &c.context, &single);
+      rtcIntersect1(impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &single);
+    }
+  } else {
+    c.context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // rays of neighbouring pixels
+    RTCRayHit4 packet;
+    for (int i = 0; i < kPacketRays; ++i) {
+      const TaoRay& ray = rays[std::min(i, count - 1)];  // unused lanes are invalid copies
+      packet.ray.org_x[i] = float(ray.origin.x);
+      packet.ray.org_y[i] = float(ray.origin.y);
+      packet.ray.org_z[i] = float(ray.origin.z);
+      packet.ray.dir_x[i] = float(ray.direction.x);
+      packet.ray.dir_y[i] = float(ray.direction.y);
+      packet.ray.dir_z[i] = float(ray.direction.z);
+      packet.ray.tnear[i] = embree_tnear(ray);
+      packet.ray.tfar[i] = embree_tfar(ray);
+      packet.ray.time[i] = 0.0f;
+      packet.ray.mask[i] = 0xffffffffu;
+      packet.ray.id[i] = unsigned(i);
+      packet.ray.flags[i] = 0;
+      packet.hit.geomID[i] = packet.hit.primID[i] = packet.hit.instID[0][i] =
+          RTC_INVALID_GEOMETRY_ID;
+    }
+    for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
+      c.chunk_first_sample = chunk * kChunkSamples;
+      rtcIntersect4(valid, impl_->triangle_chunks[size_t(chunk)], &c.context, &packet);
+      rtcIntersect4(valid, impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &packet);
+    }
+  }
+  for (int i = 0; i < count; ++i) sort_and_deduplicate(*hits[i], first_hit[i]);
 }
 
 }  // namespace impasto

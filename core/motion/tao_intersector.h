@@ -32,8 +32,18 @@ struct TaoHit {
   }
 };
 
+// A ray of intersect_packet: origin + distance * direction for distance in (t_min, t_max),
+// reporting the primitives of the sample intervals [first_interval, last_interval].
+struct TaoRay {
+  Vec3 origin, direction;
+  double t_min, t_max;
+  int first_interval = 0, last_interval = 1 << 30;
+};
+
 class TaoIntersector {
  public:
+  static constexpr int kPacketRays = 4;
+
   // Builds the Embree scene for `tao`, which must outlive the intersector. Throws
   // std::runtime_error when Embree fails.
   explicit TaoIntersector(const TimeAggregateObject& tao);
@@ -50,6 +60,12 @@ class TaoIntersector {
   void intersect_all(const Vec3& origin, const Vec3& direction, double t_min, double t_max,
                      std::vector<TaoHit>& hits, int first_interval = 0,
                      int last_interval = 1 << 30) const;
+
+  // intersect_all for `count` rays at once (1 to kPacketRays), appending the hits of rays[i]
+  // to *hits[i]: the same hits, in the same order. The rays go through Embree as one packet,
+  // so the rays of neighbouring pixels share the traversal of the BVHs. Throws
+  // std::invalid_argument for another count.
+  void intersect_packet(const TaoRay* rays, int count, std::vector<TaoHit>* const* hits) const;
 
   const TimeAggregateObject& tao() const { return tao_; }
   // Bytes Embree allocated for this scene (BVH, its own copies), as counted by the device's

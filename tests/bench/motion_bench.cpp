@@ -105,11 +105,12 @@ double thread_cpu_seconds() {
 
 // The ray casts alone ("--rays"): the view ray through every pixel center of the frame, every
 // TAO hit over the intervals the scene's effects read (the union of their time ranges), on one
-// thread. Prints NAME_rays_cpu_s (thread CPU seconds, scene build excluded), NAME_hits and
-// NAME_rays_tao_mib (the TAO and its Embree scenes); with
-// `dump_path`, writes every hit (pixel index, then the TaoHit fields) to that file so that two
-// builds can be compared hit for hit.
-void intersect_only(const char* name, const Scene& scene, const std::string& dump_path) {
+// thread, in packets of the 2x2 pixels as the renderer casts them (`single`: one ray at a
+// time). Prints NAME_rays_cpu_s (or NAME_single_rays_cpu_s; thread CPU seconds, scene build
+// excluded), NAME_hits and NAME_rays_tao_mib (the TAO and its Embree scenes); with
+// `dump_path`, writes every hit (pixel index, then the TaoHit fields) in pixel order to that
+// file so that two builds, or packets and single rays, can be compared hit for hit.
+void intersect_only(const char* name, const Scene& scene, bool single, const std::string& dump_path) {
   const TimeAggregateObject& tao = *scene.object.tao;
   double begin = tao.time_end(), end = tao.time_begin();
   for (const MotionEffect& e : scene.object.effects) {
@@ -121,33 +122,51 @@ void intersect_only(const char* name, const Scene& scene, const std::string& dum
   const int last = tao.interval_at(std::min(end, tao.time_end()));
   const TaoIntersector intersector(tao);
   std::FILE* dump = dump_path.empty() ? nullptr : std::fopen(dump_path.c_str(), "wb");
-  std::vector<TaoHit> hits;
+  const Camera& camera = scene.camera;
+  // The hits of two rows of pixels, those of pixel (x, y0 + k) at row_hits[k * width + x].
+  std::vector<std::vector<TaoHit>> row_hits(2 * size_t(camera.width()));
   long long hit_count = 0;
   const double start = thread_cpu_seconds();
-  const Camera& camera = scene.camera;
-  for (int y = 0; y < camera.height(); ++y)
-    for (int x = 0; x < camera.width(); ++x) {
-      const Vec2 pixel(x + 0.5, y + 0.5);
-      const Vec3 origin = camera.unproject(pixel, 0.0);
-      const Vec3 direction = camera.unproject(pixel, 1.0) - origin;
-      hits.clear();
-      intersector.intersect_all(origin, direction, camera.clip_start(), camera.clip_end(), hits,
-                                first, last);
-      hit_count += (long long)hits.size();
-      if (dump)
-        for (const TaoHit& h : hits) {
-          const int index = y * camera.width() + x, on_patch = h.on_patch;
-          std::fwrite(&index, sizeof index, 1, dump);
-          std::fwrite(&on_patch, sizeof on_patch, 1, dump);
-          std::fwrite(&h.step, sizeof h.step, 1, dump);
-          std::fwrite(&h.primitive, sizeof h.primitive, 1, dump);
-          const double values[4] = {h.distance, h.time, h.a, h.b};
-          std::fwrite(values, sizeof values, 1, dump);
+  for (int y0 = 0; y0 < camera.height(); y0 += 2) {
+    const int rows = std::min(2, camera.height() - y0);
+    for (int x0 = 0; x0 < camera.width(); x0 += 2) {
+      TaoRay rays[TaoIntersector::kPacketRays];
+      std::vector<TaoHit>* hits[TaoIntersector::kPacketRays];
+      int count = 0;
+      for (int k = 0; k < rows; ++k)
+        for (int x = x0; x < std::min(x0 + 2, camera.width()); ++x) {
+          const Vec2 pixel(x + 0.5, y0 + k + 0.5);
+          const Vec3 origin = camera.unproject(pixel, 0.0);
+          rays[count] = {origin, camera.unproject(pixel, 1.0) - origin, camera.clip_start(),
+                         camera.clip_end(), first, last};
+          hits[count] = &row_hits[size_t(k) * size_t(camera.width()) + size_t(x)];
+          hits[count++]->clear();
         }
+      if (single)
+        for (int i = 0; i < count; ++i) intersector.intersect_packet(&rays[i], 1, &hits[i]);
+      else
+        intersector.intersect_packet(rays, count, hits);
     }
+    for (int k = 0; k < rows; ++k)
+      for (int x = 0; x < camera.width(); ++x) {
+        const std::vector<TaoHit>& hits = row_hits[size_t(k) * size_t(camera.width()) + size_t(x)];
+        hit_count += (long long)hits.size();
+        if (dump)
+          for (const TaoHit& h : hits) {
+            const int index = (y0 + k) * camera.width() + x, on_patch = h.on_patch;
+            std::fwrite(&index, sizeof index, 1, dump);
+            std::fwrite(&on_patch, sizeof on_patch, 1, dump);
+            std::fwrite(&h.step, sizeof h.step, 1, dump);
+            std::fwrite(&h.primitive, sizeof h.primitive, 1, dump);
+            const double values[4] = {h.distance, h.time, h.a, h.b};
+            std::fwrite(values, sizeof values, 1, dump);
+          }
+      }
+  }
   const double cpu = thread_cpu_seconds() - start;
   if (dump) std::fclose(dump);
-  std::printf("%s_rays_cpu_s: %.3f\n%s_hits: %lld\n", name, cpu, name, hit_count);
+  std::printf("%s_%srays_cpu_s: %.3f\n%s_hits: %lld\n", name, single ? "single_" : "", cpu, name,
+              hit_count);
   const double mib = double(tao.memory_bytes() + intersector.embree_bytes()) / double(1 << 20);
   std::printf("%s_rays_tao_mib: %.2f\n", name, mib);
   std::fflush(stdout);
@@ -202,15 +221,18 @@ int main(int argc, char** argv) {
   // 37k triangles: a wobbling sphere moving diagonally, blur plus instant render.
   int mesh_width = width, mesh_height = height;
   // Arguments: "--quick" renders the 37k mesh at 640x360; names (ball, rod, mesh37k) pick scenes.
-  // "--rays" times the ray casts alone instead of whole frames (intersect_only), and
-  // "--dump-hits=PREFIX" writes their hits to PREFIX_NAME.bin.
-  bool quick = false, rays = false, run_ball = true, run_rod = true, run_mesh = true;
+  // "--rays" times the ray casts alone instead of whole frames (intersect_only), "--single-rays"
+  // the same cast one ray at a time, and "--dump-hits=PREFIX" writes their hits to
+  // PREFIX_NAME.bin.
+  bool quick = false, rays = false, single = false, run_ball = true, run_rod = true,
+       run_mesh = true;
   std::string dump_prefix;
   if (argc > 1) run_ball = run_rod = run_mesh = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     quick |= a == "--quick";
     rays |= a == "--rays";
+    if (a == "--single-rays") rays = single = true;
     if (a.rfind("--dump-hits=", 0) == 0) rays = true, dump_prefix = a.substr(12);
     run_ball |= a == "ball";
     run_rod |= a == "rod";
@@ -241,9 +263,9 @@ int main(int argc, char** argv) {
     const auto dump = [&](const char* name) {
       return dump_prefix.empty() ? std::string() : dump_prefix + "_" + name + ".bin";
     };
-    if (run_ball) intersect_only("ball", ball, dump("ball"));
-    if (run_rod) intersect_only("rod", rod, dump("rod"));
-    if (run_mesh) intersect_only("mesh37k", mesh37k, dump("mesh37k"));
+    if (run_ball) intersect_only("ball", ball, single, dump("ball"));
+    if (run_rod) intersect_only("rod", rod, single, dump("rod"));
+    if (run_mesh) intersect_only("mesh37k", mesh37k, single, dump("mesh37k"));
     return 0;
   }
   double ball_mib = 0, rod_mib = 0, mesh_mib = 0, cpu = 0;

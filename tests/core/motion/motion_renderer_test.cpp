@@ -579,6 +579,53 @@ TEST(MotionRenderer, SubPixelRaysAverageCoverage) {
   EXPECT_FLOAT_EQ(shifted.combined().at(20, 15).a, 0.5f);
 }
 
+// render() traces 2 x 2 blocks of pixels (or one pixel's sub-pixel rays) as ray packets;
+// render_pixel traces one pixel's rays alone. Both give the same pixels, bit for bit, also
+// in the partial blocks at the edges of odd-sized tiles and windows, and with speed lines,
+// which only some pixels trace (TaoIntersector's packet test checks rays with different
+// interval ranges in one packet).
+TEST(MotionRenderer, PacketsOfNeighbouringPixelsGiveThePixelsOfEachAlone) {
+  const Camera camera = test::camera_at({0, 0, 6}, 45, 33);
+  const test::MeshData mesh = test::uv_sphere(6, 8, 0.7);
+  MotionObject object;
+  object.tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 13),
+                                   [](const Vec3& p, double t) {
+                                     return test::rotate_z(p, 2.0 * t) + Vec3(-1.5 + 3.0 * t, 0.2, 0);
+                                   });
+  object.shader = lit_shader();
+  MotionEffect instant;
+  instant.time = 0.9;
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.45;
+  blur.time_end = 0.7;
+  blur.weights = {1.0, 2.0, 1.5};
+  // Speed lines read [0.05, 0.3]: pixels near them trace from 0.05, the others from 0.45.
+  MotionEffect lines;
+  lines.kind = MotionEffectKind::SpeedLines;
+  lines.time = lines.time_end = 0.3;
+  lines.seed_vertices = {3, 17, 30};
+  lines.line_width = 0.08;
+  lines.line_length = 0.25;
+  object.effects = {instant, blur, lines};
+  for (int rays : {1, 4}) {
+    MotionRenderSettings settings;
+    settings.rays_per_pixel = rays;
+    settings.tile_size = 7;
+    MotionRenderer renderer(camera, {object}, settings, PixelRect{2, 3, 41, 27});
+    renderer.render();
+    int covered = 0;
+    for (int y = 3; y < 30; ++y)
+      for (int x = 2; x < 43; ++x) {
+        const CoveragePixel alone = renderer.render_pixel(x, y);
+        ASSERT_EQ(renderer.combined().at(x - 2, y - 3), alone.rgba) << x << ", " << y;
+        ASSERT_EQ(renderer.depth().at(x - 2, y - 3), float(alone.depth)) << x << ", " << y;
+        covered += alone.rgba.a > 0.0f;
+      }
+    EXPECT_GT(covered, 100);
+  }
+}
+
 TEST(MotionRenderer, ReportsProgressAndCancels) {
   const Camera camera = test::camera_at({0, 0, 5}, 64, 64);
   MotionObject square;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <tuple>
 #include <vector>
 
@@ -131,6 +132,59 @@ TEST(TaoIntersector, IntervalRangeKeepsOnlyItsPatches) {
               brute_force_patch_hits(*tao, origin, direction, first, end))
         << first << ".." << end;
   }
+}
+
+// Rays of neighbouring pixels cast as one packet, each with its own interval range (some
+// empty), report exactly the hits each ray reports alone, in the same order; 1 to 4 rays.
+TEST(TaoIntersector, PacketsReportTheHitsOfEachRayAlone) {
+  for (const Vec3& offset : {Vec3(0.0), Vec3(1000.0, -700.0, 300.0)}) {
+    const auto tao = moving_sphere(offset);
+    const TaoIntersector intersector(*tao);
+    const int last = tao->sample_count() - 2;
+    const std::pair<int, int> ranges[] = {{0, last}, {3, 9}, {8, 8}, {5, 4}, {15, last}, {0, 2}};
+    std::mt19937 random(11);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    int hits_compared = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      // Rays from one eye through a 2 x 2 block of a pixel grid over the object's path.
+      const Vec3 eye = offset + Vec3(0.0, 0.0, 8.0);
+      const Vec3 corner = offset + Vec3(-3.2 + 6.4 * unit(random), -1.5 + 3.0 * unit(random), 0.0);
+      const double pixel = 0.01 + 0.05 * unit(random);
+      const int count = 1 + trial % TaoIntersector::kPacketRays;
+      TaoRay rays[TaoIntersector::kPacketRays];
+      std::vector<TaoHit> packet[TaoIntersector::kPacketRays];
+      std::vector<TaoHit>* out[TaoIntersector::kPacketRays];
+      for (int i = 0; i < count; ++i) {
+        const auto [first, end] = ranges[size_t(trial + 3 * i) % 6];
+        rays[i] = {eye, corner + pixel * Vec3(i % 2, i / 2, 0.0) - eye, 1e-3, 1e30, first, end};
+        packet[i] = {TaoHit{-1.0, 0.0, 0, 0, false, 0.0, 0.0}};  // hits are appended
+        out[i] = &packet[i];
+      }
+      intersector.intersect_packet(rays, count, out);
+      for (int i = 0; i < count; ++i) {
+        std::vector<TaoHit> alone;
+        intersector.intersect_all(rays[i].origin, rays[i].direction, rays[i].t_min, rays[i].t_max,
+                                  alone, rays[i].first_interval, rays[i].last_interval);
+        ASSERT_EQ(packet[i].size(), alone.size() + 1) << "trial " << trial << " ray " << i;
+        EXPECT_EQ(packet[i][0].distance, -1.0);
+        for (size_t k = 0; k < alone.size(); ++k) {
+          EXPECT_EQ(packet[i][k + 1], alone[k]);
+          EXPECT_EQ(packet[i][k + 1].time, alone[k].time);
+          EXPECT_EQ(packet[i][k + 1].a, alone[k].a);
+          EXPECT_EQ(packet[i][k + 1].b, alone[k].b);
+        }
+        hits_compared += int(alone.size());
+      }
+    }
+    EXPECT_GT(hits_compared, 2000);
+  }
+  const auto tao = moving_sphere(Vec3(0.0));
+  const TaoIntersector intersector(*tao);
+  TaoRay rays[5] = {};
+  std::vector<TaoHit> hits[5];
+  std::vector<TaoHit>* out[5] = {&hits[0], &hits[1], &hits[2], &hits[3], &hits[4]};
+  EXPECT_THROW(intersector.intersect_packet(rays, 5, out), std::invalid_argument);
+  EXPECT_THROW(intersector.intersect_packet(rays, 0, out), std::invalid_argument);
 }
 
 }  // namespace
