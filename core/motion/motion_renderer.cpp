@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 
 namespace impasto {
@@ -537,24 +538,50 @@ void run_effects(const std::vector<MotionObject>& objects, FragmentSpan fragment
 }  // namespace
 
 std::vector<CoverageFragment> MotionRenderer::coverage_fragments(const Vec2& pixel) const {
+  std::vector<CoverageFragment> emitted;
+  std::vector<CoverageFragment>* const out = &emitted;
+  coverage_fragments(&pixel, 1, &out);
+  return emitted;
+}
+
+namespace {
+// The per-thread buffers of one packet of rays: each ray's pixel needs and hits.
+struct PacketWorkspace {
+  PixelNeeds needs[TaoIntersector::kPacketRays];
+  std::vector<std::vector<TaoHit>> hits[TaoIntersector::kPacketRays];  // per object
+  RayWorkspace ray;
+};
+}  // namespace
+
+void MotionRenderer::coverage_fragments(const Vec2* pixels, int count,
+                                        std::vector<CoverageFragment>* const* out) const {
   if (intersectors_.size() != objects_.size())
     throw std::logic_error("MotionRenderer::prepare() must run first");
-  RayWorkspace w;
-  PixelNeeds needs;
-  pixel_needs(objects_, effect_masks_, grid_.window(), int(std::floor(pixel.x)),
-              int(std::floor(pixel.y)), needs);
-  std::vector<std::vector<TaoHit>> hits;
-  std::vector<std::vector<TaoHit>>* const out = &hits;
-  const std::vector<std::pair<int, int>>* const intervals = &needs.intervals;
-  trace_objects(camera_, intersectors_, &pixel, &intervals, 1, &out);
-  Vec3 direction;
-  collect_fragments(camera_, objects_, time_step_,
-                    {needs.begin, needs.end, include_occluded_, needs.active.data(),
-                     &effect_triangles_, &effect_ranges_, &object_fields_},
-                    pixel, hits, w, direction);
-  run_effects(objects_, FragmentSpan(w.fragments.data(), w.fragments.data() + w.fragment_count),
-              direction, w.emitted, needs.active.data());
-  return w.emitted;
+  if (count < 1 || count > TaoIntersector::kPacketRays)
+    throw std::invalid_argument("coverage_fragments: 1 to 4 pixels at once, not " +
+                                std::to_string(count));
+  thread_local PacketWorkspace b;
+  const std::vector<std::pair<int, int>>* intervals[TaoIntersector::kPacketRays];
+  std::vector<std::vector<TaoHit>>* hits[TaoIntersector::kPacketRays];
+  for (int i = 0; i < count; ++i) {
+    pixel_needs(objects_, effect_masks_, grid_.window(), int(std::floor(pixels[i].x)),
+                int(std::floor(pixels[i].y)), b.needs[i]);
+    intervals[i] = &b.needs[i].intervals;
+    hits[i] = &b.hits[i];
+  }
+  trace_objects(camera_, intersectors_, pixels, intervals, count, hits);
+  for (int i = 0; i < count; ++i) {
+    const PixelNeeds& needs = b.needs[i];
+    RayWorkspace& w = b.ray;
+    Vec3 direction;
+    collect_fragments(camera_, objects_, time_step_,
+                      {needs.begin, needs.end, include_occluded_, needs.active.data(),
+                       &effect_triangles_, &effect_ranges_, &object_fields_},
+                      pixels[i], b.hits[i], w, direction);
+    out[i]->clear();
+    run_effects(objects_, FragmentSpan(w.fragments.data(), w.fragments.data() + w.fragment_count),
+                direction, *out[i], needs.active.data());
+  }
 }
 
 CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
@@ -566,14 +593,13 @@ CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
 }
 
 namespace {
-// The per-thread buffers of a block of pixels: each pixel's needs, and its rays' sample
-// positions and hits.
+// The per-thread buffers of a block of pixels: its rays' sample positions, their pixels and
+// their coverage fragments.
 struct BlockWorkspace {
-  PixelNeeds needs[4];
+  PixelNeeds needs;
   std::vector<Vec2> positions;
   std::vector<int> pixel_of_ray;
-  std::vector<std::vector<TaoHit>> hits[TaoIntersector::kPacketRays];  // per ray of a packet
-  RayWorkspace ray;
+  std::vector<CoverageFragment> emitted[TaoIntersector::kPacketRays];
 };
 }  // namespace
 
@@ -591,8 +617,8 @@ void MotionRenderer::render_block(int x0, int y0, int x1, int y1, CoveragePixel*
     const int x = x0 + p % width, y = y0 + p / width;
     sum[p] = Vec4(0.0);
     depth[p] = kEmptyDepth;
-    pixel_needs(objects_, effect_masks_, grid_.window(), x, y, b.needs[p]);
-    if (!(b.needs[p].end >= b.needs[p].begin)) continue;  // no effect can emit here
+    pixel_needs(objects_, effect_masks_, grid_.window(), x, y, b.needs);
+    if (!(b.needs.end >= b.needs.begin)) continue;  // no effect can emit here
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         b.positions.emplace_back(x + (i + 0.5) / n, y + (j + 0.5) / n);
@@ -602,26 +628,12 @@ void MotionRenderer::render_block(int x0, int y0, int x1, int y1, CoveragePixel*
   const int ray_count = int(b.positions.size());
   for (int first = 0; first < ray_count; first += TaoIntersector::kPacketRays) {
     const int count = std::min(TaoIntersector::kPacketRays, ray_count - first);
-    const std::vector<std::pair<int, int>>* intervals[TaoIntersector::kPacketRays];
-    std::vector<std::vector<TaoHit>>* hits[TaoIntersector::kPacketRays];
-    for (int i = 0; i < count; ++i) {
-      intervals[i] = &b.needs[b.pixel_of_ray[size_t(first + i)]].intervals;
-      hits[i] = &b.hits[i];
-    }
-    trace_objects(camera_, intersectors_, &b.positions[size_t(first)], intervals, count, hits);
+    std::vector<CoverageFragment>* emitted[TaoIntersector::kPacketRays];
+    for (int i = 0; i < count; ++i) emitted[i] = &b.emitted[i];
+    coverage_fragments(&b.positions[size_t(first)], count, emitted);
     for (int i = 0; i < count; ++i) {
       const int p = b.pixel_of_ray[size_t(first + i)];
-      RayWorkspace& w = b.ray;
-      Vec3 direction;
-      const PixelNeeds& needs = b.needs[p];
-      collect_fragments(camera_, objects_, time_step_,
-                        {needs.begin, needs.end, include_occluded_, needs.active.data(),
-                         &effect_triangles_, &effect_ranges_, &object_fields_},
-                        b.positions[size_t(first + i)], b.hits[i], w, direction);
-      w.emitted.clear();
-      run_effects(objects_, FragmentSpan(w.fragments.data(), w.fragments.data() + w.fragment_count),
-                  direction, w.emitted, needs.active.data());
-      const CoveragePixel c = composite_coverage(w.emitted, kEmptyDepth);
+      const CoveragePixel c = composite_coverage(b.emitted[i], kEmptyDepth);
       sum[p] += Vec4(c.rgba);
       depth[p] = std::min(depth[p], c.depth);
     }

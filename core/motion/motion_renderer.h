@@ -63,6 +63,11 @@ class MotionRenderer {
   // coordinate `pixel`, before compositing (for a renderer that merges them with other kinds of
   // fragment, front to back). prepare() must have run. Thread-safe.
   std::vector<CoverageFragment> coverage_fragments(const Vec2& pixel) const;
+  // The same for `count` (1 to 4) pixel coordinates at once, into *out[i] for pixels[i]: their
+  // rays go through the TAOs as one ray packet, faster for neighbouring rays. Throws
+  // std::invalid_argument for another count.
+  void coverage_fragments(const Vec2* pixels, int count,
+                          std::vector<CoverageFragment>* const* out) const;
 
   const ImageRGBA& combined() const { return color_; }  // window-sized, premultiplied
   const ImageFloat& depth() const { return depth_; }    // window-sized, 1e10 where empty

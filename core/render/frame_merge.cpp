@@ -119,28 +119,56 @@ void MergedFrameRenderer::render_tile(int index) {
   const PixelRect& w = grid_.window();
   const bool painted = strokes_.width() > 0;
   const int n = rays_per_side_;
-  std::vector<CoverageFragment> fragments;
-  for (int y = tile.y0; y < tile.y1(); ++y)
-    for (int x = tile.x0; x < tile.x1(); ++x) {
-      const int wx = x - w.x0, wy = y - w.y0;
-      const DeepSample* samples = painted ? strokes_.samples(wx, wy) : nullptr;
-      const size_t sample_count = painted ? strokes_.sample_count(wx, wy) : 0;
-      Vec4 sum(0.0);
-      double depth = kEmptyDepth;
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          fragments = motion_.coverage_fragments(Vec2(x + (i + 0.5) / n, y + (j + 0.5) / n));
+  constexpr int kPacket = TaoIntersector::kPacketRays;
+  std::vector<Vec2> positions;   // a block's sub-pixel rays, pixel by pixel
+  std::vector<int> pixel_of_ray;  // their pixels in the block
+  std::vector<CoverageFragment> fragments[kPacket];
+  std::vector<CoverageFragment>* packet_fragments[kPacket];
+  for (int i = 0; i < kPacket; ++i) packet_fragments[i] = &fragments[i];
+  // Blocks of 2 x 2 pixels, whose rays go through the motion renderer in packets of
+  // neighbouring rays (the block's pixels, or one pixel's sub-pixel rays).
+  for (int y0 = tile.y0; y0 < tile.y1(); y0 += 2)
+    for (int x0 = tile.x0; x0 < tile.x1(); x0 += 2) {
+      const int x1 = std::min(x0 + 2, tile.x1()), y1 = std::min(y0 + 2, tile.y1());
+      const int block_width = x1 - x0, pixels = block_width * (y1 - y0);
+      Vec4 sum[4];
+      double depth[4];
+      positions.clear();
+      pixel_of_ray.clear();
+      for (int p = 0; p < pixels; ++p) {
+        const int x = x0 + p % block_width, y = y0 + p / block_width;
+        sum[p] = Vec4(0.0);
+        depth[p] = kEmptyDepth;
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; ++i) {
+            positions.emplace_back(x + (i + 0.5) / n, y + (j + 0.5) / n);
+            pixel_of_ray.push_back(p);
+          }
+      }
+      for (size_t first = 0; first < positions.size(); first += kPacket) {
+        const int count = int(std::min<size_t>(kPacket, positions.size() - first));
+        motion_.coverage_fragments(&positions[first], count, packet_fragments);
+        for (int i = 0; i < count; ++i) {
+          const int p = pixel_of_ray[first + size_t(i)];
+          const int wx = x0 + p % block_width - w.x0, wy = y0 + p / block_width - w.y0;
           if (!added_.empty()) {
             const auto& added = added_[size_t(wy) * size_t(w.width) + size_t(wx)];
-            fragments.insert(fragments.end(), added.begin(), added.end());
+            fragments[i].insert(fragments[i].end(), added.begin(), added.end());
           }
-          const CoveragePixel p = merge_pixel_fragments(samples, sample_count, fragments, kEmptyDepth);
-          sum += Vec4(p.rgba);
-          depth = std::min(depth, p.depth);
+          const DeepSample* samples = painted ? strokes_.samples(wx, wy) : nullptr;
+          const size_t sample_count = painted ? strokes_.sample_count(wx, wy) : 0;
+          const CoveragePixel c =
+              merge_pixel_fragments(samples, sample_count, fragments[i], kEmptyDepth);
+          sum[p] += Vec4(c.rgba);
+          depth[p] = std::min(depth[p], c.depth);
         }
-      const Vec4f rgba(sum / double(n * n));
-      color_.at(wx, wy) = rgba + (1.0f - rgba.a) * settings_.background;
-      depth_.at(wx, wy) = float(depth);
+      }
+      for (int p = 0; p < pixels; ++p) {
+        const int wx = x0 + p % block_width - w.x0, wy = y0 + p / block_width - w.y0;
+        const Vec4f rgba(sum[p] / double(n * n));
+        color_.at(wx, wy) = rgba + (1.0f - rgba.a) * settings_.background;
+        depth_.at(wx, wy) = float(depth[p]);
+      }
     }
 }
 

@@ -1,6 +1,8 @@
 #include "render/frame_merge.h"
 
 #include "../test_util.h"
+#include "../motion/motion_test_meshes.h"
+#include "motion/adaptive_sampling.h"
 
 #include <gtest/gtest.h>
 
@@ -150,6 +152,75 @@ TEST(FrameMerge, MergedFrameShowsThePaintingInFrontAndTheMotionBehind) {
   EXPECT_THROW(MergedFrameRenderer(motion, DeepImage(3, 3, {}), settings), std::invalid_argument);
   settings.rays_per_pixel = 2;
   EXPECT_THROW(MergedFrameRenderer(motion, DeepImage(), settings), std::invalid_argument);
+}
+
+// The merged frame traces 2 x 2 blocks of pixels as ray packets; each pixel must be what its
+// sub-pixel rays give one at a time (MotionRenderer::coverage_fragments of one pixel), plus the
+// added fragments, merged with its stroke samples: bit for bit, also in the partial blocks of
+// odd-sized tiles and of a window that starts at odd coordinates.
+TEST(FrameMerge, PacketsOfNeighbouringRaysGiveThePixelsOfEachRayAlone) {
+  const Camera camera = test::camera_at(Vec3(0.0, 0.0, 6.0), 37, 29);
+  const test::MeshData mesh = test::uv_sphere(6, 8, 0.8);
+  auto tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 9),
+                                 [](const Vec3& p, double t) {
+                                   return test::rotate_z(p, 2.0 * t) + Vec3(-1.2 + 2.4 * t, 0.1, 0);
+                                 });
+  MotionEffect instant;
+  instant.time = 0.8;
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.1;
+  blur.time_end = 0.6;
+  blur.weights = {1.0, 2.0};
+  SurfaceShader shader;
+  shader.base_color = Vec3(0.3, 0.6, 0.9);
+  shader.ambient = Vec3(0.4);
+  const PixelRect window{3, 1, 31, 25};
+  MotionRenderer motion(camera, {MotionObject{tao, shader, {instant, blur}}}, MotionRenderSettings{},
+                        window);
+  motion.prepare();
+  std::mt19937 rng(5);
+  DeepTileSamples tile;  // 0 to 2 stroke samples per pixel
+  for (uint32_t p = 0; p < uint32_t(window.width * window.height); ++p)
+    for (const DeepSample& sample : random_stroke_samples(rng, int(rng() % 3))) {
+      tile.pixel.push_back(p);
+      tile.samples.push_back(sample);
+    }
+  const DeepImage strokes(window.width, window.height, {tile});
+  for (int rays : {1, 4}) {
+    FrameMergeSettings settings;
+    settings.rays_per_pixel = rays;
+    settings.tile_size = 5;
+    settings.background = Vec4f(0.1f, 0.1f, 0.1f, 1.0f);
+    MergedFrameRenderer merged(motion, strokes, settings);
+    const CoverageFragment added{Vec3f(0.2f, 0.1f, 0.0f), 0.3f, 4.5};
+    merged.add_coverage_fragment(10, 12, added);
+    EXPECT_TRUE(merged.render());
+    const int n = rays == 4 ? 2 : 1;
+    int covered = 0;
+    for (int y = window.y0; y < window.y1(); ++y)
+      for (int x = window.x0; x < window.x1(); ++x) {
+        const int wx = x - window.x0, wy = y - window.y0;
+        Vec4 sum(0.0);
+        double depth = 1e10;
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; ++i) {
+            std::vector<CoverageFragment> fragments =
+                motion.coverage_fragments(Vec2(x + (i + 0.5) / n, y + (j + 0.5) / n));
+            covered += !fragments.empty();
+            if (x == 10 && y == 12) fragments.push_back(added);
+            const CoveragePixel p = merge_pixel_fragments(
+                strokes.samples(wx, wy), strokes.sample_count(wx, wy), fragments, 1e10);
+            sum += Vec4(p.rgba);
+            depth = std::min(depth, p.depth);
+          }
+        const Vec4f rgba(sum / double(n * n));
+        ASSERT_EQ(merged.combined().at(wx, wy), rgba + (1.0f - rgba.a) * settings.background)
+            << x << ", " << y << ", " << rays << " rays";
+        ASSERT_EQ(merged.depth().at(wx, wy), float(depth)) << x << ", " << y;
+      }
+    EXPECT_GT(covered, 50);
+  }
 }
 
 }  // namespace
