@@ -428,10 +428,15 @@ void ProxySignedDistance::Impl::build_hierarchy() {
   RTCBuildArguments args = rtcDefaultBuildArguments();
   args.buildQuality = RTC_BUILD_QUALITY_MEDIUM;
   args.maxBranchingFactor = 4;
-  args.minLeafSize = 1;
+  // Leaves of (up to) 4 triangles: a leaf's 4 triangles are tested at once (LeafPlanes), so the
+  // SAH counts them in blocks of 4, and no leaf is split below 4. (With single-triangle costs
+  // the builder made nearly every leaf one triangle: 4 times the records, a quarter of each
+  // SIMD test used, twice the node visits.)
+  args.minLeafSize = kMaxLeafSize;
   args.maxLeafSize = kMaxLeafSize;
+  args.sahBlockSize = kMaxLeafSize;
   args.traversalCost = 1.0f;
-  args.intersectionCost = 2.0f;
+  args.intersectionCost = 1.0f;
   args.bvh = bvh;
   args.primitives = primitives.data();
   args.primitiveCount = n;

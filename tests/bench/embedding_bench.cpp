@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
+#include <initializer_list>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace impasto;
@@ -88,10 +90,16 @@ void print_sdf_queries_per_s_embree_point_query() {
 
 }  // namespace
 
-int main() {
+// With an argument, only the figure of that name (e.g. sdf_queries_per_s_level_0), for
+// profiling one of them.
+int main(int argc, char** argv) {
+  const std::string only = argc > 1 ? argv[1] : "";
+  auto wanted = [&](std::initializer_list<const char*> names) {
+    return only.empty() || std::find(names.begin(), names.end(), only) != names.end();
+  };
   print_proxy();
-  print_sdf_queries_per_s();
-  print_sdf_queries_per_s_by_level();
-  print_sdf_queries_per_s_embree_point_query();
+  if (wanted({"sdf_queries_per_s"})) print_sdf_queries_per_s();
+  if (wanted({"sdf_queries_per_s_level_0", "sdf_queries_per_s_levels_0.02"})) print_sdf_queries_per_s_by_level();
+  if (wanted({"sdf_queries_per_s_embree_point_query"})) print_sdf_queries_per_s_embree_point_query();
   return 0;
 }
