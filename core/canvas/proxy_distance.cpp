@@ -127,6 +127,32 @@ TriangleHit closest_on_triangle(const TriangleRecord& r, const Vec3& p) {
   return {p - glm::dot(ap, r.unit_normal) * r.unit_normal, kFace};
 }
 
+// The smallest circle around a triangle (the ball around a degenerate one): the circumcircle
+// of an acute triangle, else the circle on its longest side; the radius reaches every corner.
+struct Disk {
+  Vec3 centre;
+  double radius;
+};
+Disk enclosing_disk(const TriangleRecord& r) {
+  const Vec3 corners[3] = {r.a, r.a + r.ab, r.a + r.ac};
+  const Vec3 bc = r.ac - r.ab;
+  const double ab2 = r.ab_ab, ac2 = r.ac_ac, bc2 = length2(bc);
+  Vec3 centre;
+  if (ab2 >= ac2 + bc2) centre = 0.5 * (corners[0] + corners[1]);       // obtuse at c
+  else if (ac2 >= ab2 + bc2) centre = 0.5 * (corners[0] + corners[2]);  // obtuse at b
+  else if (bc2 >= ab2 + ac2) centre = 0.5 * (corners[1] + corners[2]);  // obtuse at a
+  else {
+    const Vec3 n = glm::cross(r.ab, r.ac);
+    centre = r.a + (ac2 * glm::cross(n, r.ab) + ab2 * glm::cross(r.ac, n)) / (2.0 * length2(n));
+  }
+  // A (nearly) collinear triangle that rounding let through to the circumcircle: its centroid.
+  if (!std::isfinite(centre.x + centre.y + centre.z) || length2(centre - r.a) > 4.0 * (ab2 + ac2 + bc2))
+    centre = (corners[0] + corners[1] + corners[2]) / 3.0;
+  double radius = 0.0;
+  for (const Vec3& p : corners) radius = std::max(radius, glm::length(p - centre));
+  return {centre, radius};
+}
+
 // Solid angle of triangle (a, b, c) seen from the origin (Van Oosterom & Strackee 1983),
 // positive when the triangle is counter-clockwise seen from outside and the origin is behind it.
 double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -136,12 +162,19 @@ double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
   return 2.0 * std::atan2(det, div);
 }
 
-// The planes of a leaf's (up to 4) triangles in single precision, relative to the mesh's
-// centre: |n · x - offset| bounds the distance to a triangle from below, and is tested for all
-// four at once before any triangle record is read. Empty slots never pass (offset = inf).
-struct alignas(16) LeafPlanes {
+// A lower bound on the distance to each of a leaf's (up to 4) triangles, in single precision
+// relative to the mesh's centre, tested for all four at once before any triangle record is
+// read: the triangle lies in its plane n · y = offset, inside the disk of radius r around m
+// (its smallest enclosing circle), so for x at signed height h = n · x - offset above the
+// plane and in-plane offset w = (x - m) - h n from the disk's centre,
+//   |x - y|² >= h² + max(|w| - r, 0)²     for every point y of the triangle.
+// A degenerate triangle has n = 0 (h = 0, w = x - m: the distance to its enclosing ball).
+// Empty slots never pass (r = -inf).
+struct alignas(64) LeafBounds {
   float normal[3][4];
   float offset[4];
+  float disk_centre[3][4];
+  float disk_radius[4];
 };
 constexpr uint32_t kNoTriangle = 0xFFFFFFFFu;
 
@@ -253,7 +286,7 @@ struct ProxySignedDistance::Impl {
   std::vector<Vec3> edge_normals;          // per mesh edge
   std::vector<Vec3> vertex_normals;
   std::vector<BvhNode> nodes;
-  std::vector<LeafPlanes> leaf_planes;     // one per 4 records
+  std::vector<LeafBounds> leaf_bounds;     // one per 4 records
   std::vector<ClusterDipole> dipoles;      // 4 per node, one per child slot
 
   RTCDevice device = nullptr;
@@ -393,7 +426,7 @@ uint32_t ProxySignedDistance::Impl::flatten(const BuildNode* build, std::vector<
   for (unsigned i = 0; i < build->count; ++i) {
     const BuildNode* child = build->children[i];
     if (child->leaf) {
-      // Leaves start at multiples of 4 records, so that each has one LeafPlanes entry.
+      // Leaves start at multiples of 4 records, so that each has one LeafBounds entry.
       const uint32_t first = uint32_t(order.size());
       for (unsigned k = 0; k < 4; ++k)
         order.push_back(k < child->count ? child->primitives[k] : kNoTriangle);
@@ -477,20 +510,26 @@ void ProxySignedDistance::Impl::build_hierarchy() {
   // (unused) copy of the first triangle.
   std::vector<TriangleRecord> sorted(order.size());
   record_of_triangle.assign(n, 0);
-  leaf_planes.assign(order.size() / 4, LeafPlanes());
+  leaf_bounds.assign(order.size() / 4, LeafBounds());
   for (size_t i = 0; i < order.size(); ++i) {
-    LeafPlanes& planes = leaf_planes[i / 4];
+    LeafBounds& bounds = leaf_bounds[i / 4];
+    const size_t slot = i % 4;
     if (order[i] == kNoTriangle) {
       sorted[i] = records[0];
-      for (int axis = 0; axis < 3; ++axis) planes.normal[axis][i % 4] = 0.0f;
-      planes.offset[i % 4] = std::numeric_limits<float>::infinity();
+      for (int axis = 0; axis < 3; ++axis) bounds.normal[axis][slot] = 0.0f, bounds.disk_centre[axis][slot] = 0.0f;
+      bounds.offset[slot] = 0.0f, bounds.disk_radius[slot] = -std::numeric_limits<float>::infinity();
       continue;
     }
-    sorted[i] = records[order[i]];
-    record_of_triangle[size_t(sorted[i].triangle)] = uint32_t(i);
-    const Vec3& normal = sorted[i].unit_normal;
-    for (int axis = 0; axis < 3; ++axis) planes.normal[axis][i % 4] = float(normal[axis]);
-    planes.offset[i % 4] = float(glm::dot(normal, sorted[i].a - centre));
+    const TriangleRecord& r = sorted[i] = records[order[i]];
+    record_of_triangle[size_t(r.triangle)] = uint32_t(i);
+    const Vec3& normal = r.unit_normal;  // zero for a degenerate triangle
+    const Disk disk = enclosing_disk(r);
+    for (int axis = 0; axis < 3; ++axis) {
+      bounds.normal[axis][slot] = float(normal[axis]);
+      bounds.disk_centre[axis][slot] = float(disk.centre[axis] - centre[axis]);
+    }
+    bounds.offset[slot] = float(glm::dot(normal, r.a - centre));
+    bounds.disk_radius[slot] = round_up(disk.radius);
   }
   records.swap(sorted);
 
@@ -587,33 +626,36 @@ void ProxySignedDistance::Impl::build_embree_scene() {
 namespace {
 
 // The state of one closest-triangle search: the point in single precision relative to the
-// mesh's centre for the SIMD box and plane tests, the best record so far and the pruning
-// limits derived from it.
+// mesh's centre for the SIMD box and triangle bound tests, the best record so far and the
+// pruning limits derived from it.
 struct ClosestSearch {
   const std::vector<TriangleRecord>& records;
-  const std::vector<LeafPlanes>& leaf_planes;
+  const std::vector<LeafBounds>& leaf_bounds;
   Vec3 x;
   __m128 px, py, pz;
-  float plane_slack;
+  double bound_slack;
   uint32_t best;
   double best2;
   float limit;        // on squared box distances
-  float plane_limit;  // on plane distances
+  float bound_limit;  // on squared triangle bounds (LeafBounds)
 
-  ClosestSearch(const std::vector<TriangleRecord>& r, const std::vector<LeafPlanes>& planes,
+  ClosestSearch(const std::vector<TriangleRecord>& r, const std::vector<LeafBounds>& bounds,
                 const Vec3& point, const Vec3& centre, double diagonal, uint32_t start)
-      : records(r), leaf_planes(planes), x(point), best(start) {
+      : records(r), leaf_bounds(bounds), x(point), best(start) {
     const Vec3 local = x - centre;
     px = _mm_set1_ps(float(local.x)), py = _mm_set1_ps(float(local.y)), pz = _mm_set1_ps(float(local.z));
-    // Plane distances: slack for the rounding of the point and the planes to single precision.
-    plane_slack = float(1e-6 * (glm::length(local) + diagonal));
+    // Triangle bounds: every quantity in them is at most S = |x - centre| + diagonal and is
+    // computed from single-precision data in a few operations, so each carries an error of a
+    // few tens of float epsilons (6e-8) times S; the slack is ten times that.
+    bound_slack = 1e-5 * (glm::length(local) + diagonal);
     set_best(start, triangle_distance2(records[start], x));
   }
   void set_best(uint32_t record, double d2) {
     best = record, best2 = d2;
     // Single-precision box distances are compared with a little slack (the boxes are padded).
     limit = float(d2 * (1.0 + 1e-5));
-    plane_limit = float(std::sqrt(d2) * (1.0 + 1e-5)) + plane_slack;
+    const double reach = std::sqrt(d2) * (1.0 + 1e-5) + bound_slack;
+    bound_limit = float(reach * reach);
   }
 
   // Squared distances from the point to four boxes (SoA: lower[axis][i], upper[axis][i]).
@@ -626,17 +668,23 @@ struct ClosestSearch {
     return _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
   }
 
-  // The leaf's triangles whose planes are nearer than the best so far (with slack for single
-  // precision; the plane distance bounds the triangle distance from below) are tested exactly.
+  // Squared lower bounds (LeafBounds) on the distances to the 4 triangles of a leaf.
+  __m128 triangle_bound2(const LeafBounds& b) const {
+    const __m128 nx = _mm_load_ps(b.normal[0]), ny = _mm_load_ps(b.normal[1]), nz = _mm_load_ps(b.normal[2]);
+    const __m128 h = _mm_sub_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, px), _mm_mul_ps(ny, py)), _mm_mul_ps(nz, pz)),
+                                _mm_load_ps(b.offset));
+    const __m128 wx = _mm_sub_ps(_mm_sub_ps(px, _mm_load_ps(b.disk_centre[0])), _mm_mul_ps(h, nx));
+    const __m128 wy = _mm_sub_ps(_mm_sub_ps(py, _mm_load_ps(b.disk_centre[1])), _mm_mul_ps(h, ny));
+    const __m128 wz = _mm_sub_ps(_mm_sub_ps(pz, _mm_load_ps(b.disk_centre[2])), _mm_mul_ps(h, nz));
+    const __m128 w = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, wx), _mm_mul_ps(wy, wy)), _mm_mul_ps(wz, wz)));
+    const __m128 outside = _mm_max_ps(_mm_sub_ps(w, _mm_load_ps(b.disk_radius)), _mm_setzero_ps());
+    return _mm_add_ps(_mm_mul_ps(h, h), _mm_mul_ps(outside, outside));
+  }
+
+  // The leaf's triangles whose lower bounds are below the best so far (with slack for single
+  // precision) are tested exactly.
   void test_leaf(uint32_t first) {
-    const LeafPlanes& planes = leaf_planes[first / 4];
-    const __m128 plane = _mm_sub_ps(
-        _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(planes.normal[0]), px),
-                              _mm_mul_ps(_mm_load_ps(planes.normal[1]), py)),
-                   _mm_mul_ps(_mm_load_ps(planes.normal[2]), pz)),
-        _mm_load_ps(planes.offset));
-    const __m128 plane_abs = _mm_andnot_ps(_mm_set1_ps(-0.0f), plane);
-    int mask = _mm_movemask_ps(_mm_cmplt_ps(plane_abs, _mm_set1_ps(plane_limit)));
+    int mask = _mm_movemask_ps(_mm_cmplt_ps(triangle_bound2(leaf_bounds[first / 4]), _mm_set1_ps(bound_limit)));
     // The best so far (usually the previous query's triangle, in the nearest leaf) is known.
     if (best - first < 4u) mask &= ~(1 << (best - first));
     while (mask) {
@@ -646,13 +694,41 @@ struct ClosestSearch {
       if (d2 < best2) set_best(i, d2);
     }
   }
+
+  // The leaf's triangles whose lower bounds are below the best so far, kept for later.
+  void collect_leaf(uint32_t first, float* bound, uint32_t* record, int& count) const {
+    alignas(16) float b[4];
+    const __m128 b2 = triangle_bound2(leaf_bounds[first / 4]);
+    _mm_store_ps(b, b2);
+    int mask = _mm_movemask_ps(_mm_cmplt_ps(b2, _mm_set1_ps(bound_limit)));
+    if (best - first < 4u) mask &= ~(1 << (best - first));
+    while (mask) {
+      const int i = __builtin_ctz(unsigned(mask));
+      mask &= mask - 1;
+      bound[count] = b[i], record[count++] = first + uint32_t(i);
+    }
+  }
+  // Tests the collected triangles exactly, lowest bound first, until the lowest bound left
+  // cannot beat the best: the first tests usually find the closest triangle, whose distance
+  // then rules out the rest.
+  void test_collected(float* bound, uint32_t* record, int count) {
+    while (count > 0) {
+      int k = 0;
+      for (int j = 1; j < count; ++j) k = bound[j] < bound[k] ? j : k;
+      if (!(bound[k] < bound_limit)) return;
+      const double d2 = triangle_distance2(records[record[k]], x);
+      if (d2 < best2) set_best(record[k], d2);
+      --count, bound[k] = bound[count], record[k] = record[count];
+    }
+  }
 };
 
 }  // namespace
 
 void ProxySignedDistance::Impl::prefetch_leaf(uint32_t code) const {
   const uint32_t first = (code & ~kLeafBit) >> 3;
-  _mm_prefetch(reinterpret_cast<const char*>(&leaf_planes[first / 4]), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(&leaf_bounds[first / 4]), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(&leaf_bounds[first / 4]) + 64, _MM_HINT_T0);
   // And its triangle records: strokes keep reaching new triangles at their front, whose
   // records are not in cache (the loads of records were the hottest instructions).
   const char* leaf_records = reinterpret_cast<const char*>(&records[first]);
@@ -763,7 +839,7 @@ uint32_t ProxySignedDistance::Impl::closest_record(const Vec3& x, double& best2)
     cache.previous = x;
   }
   // Upper bound from the previous query's triangle.
-  ClosestSearch search(records, leaf_planes, x, centre, diagonal, cache.record);
+  ClosestSearch search(records, leaf_bounds, x, centre, diagonal, cache.record);
   const double bound = std::sqrt(search.best2);
   bool local = cache.leaf_count >= 0 && glm::length(x - cache.centre) + bound <= cache.radius;
   if (!local) {
@@ -788,12 +864,16 @@ uint32_t ProxySignedDistance::Impl::closest_record(const Vec3& x, double& best2)
                                              &cache.upper[0][g], &cache.upper[1][g], &cache.upper[2][g]);
       leaves[g / 64] |= uint64_t(_mm_movemask_ps(_mm_cmplt_ps(d2, limit))) << (g % 64);
     }
+    float bound[4 * kCachedLeafCapacity];
+    uint32_t record[4 * kCachedLeafCapacity];
+    int count = 0;
     for (int w = 0; w < (cache.leaf_count + 63) / 64; ++w)
       while (leaves[w]) {
         const int i = 64 * w + __builtin_ctzll(leaves[w]);
         leaves[w] &= leaves[w] - 1;
-        search.test_leaf((cache.code[i] & ~kLeafBit) >> 3);
+        search.collect_leaf((cache.code[i] & ~kLeafBit) >> 3, bound, record, count);
       }
+    search.test_collected(bound, record, count);
   } else {
     traverse(search);
   }

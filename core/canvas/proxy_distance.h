@@ -14,8 +14,10 @@
 // around, so Eq. 3.1 holds either way.
 //
 // Closest points come from a 4-wide bounding volume hierarchy built by Embree's BVH builder
-// (rtcBuildBVH, SAH) and traversed here, nearest child first, with per-triangle data
-// precomputed for Ericson's closest-point-on-triangle test; each thread remembers the
+// (rtcBuildBVH, SAH, leaves of 4 triangles) and traversed here, nearest child first, with
+// per-triangle data precomputed for Ericson's closest-point-on-triangle test, which runs only
+// on triangles whose single-precision lower bound (plane and enclosing disk, 4 at a time) can
+// beat the best distance so far, lowest bound first; each thread remembers the
 // triangle of its previous query, whose distance bounds the next one (strokes query runs of
 // nearby points), and the set of leaves within a radius of a point a few steps ahead of its
 // previous queries: a query whose bound ball lies inside that radius scans the set instead of
