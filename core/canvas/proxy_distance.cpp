@@ -6,6 +6,7 @@
 #include <xmmintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -281,6 +282,9 @@ struct ProxySignedDistance::Impl {
   double cache_step_limit = 0.0;  // steps at least this long skip the local leaf set
 
   std::vector<TriangleRecord> records;     // in leaf order
+  // Per record, the pseudonormal of each feature (by feature code), where a zero one is
+  // replaced by the face's: one read for the winner instead of two dependent ones.
+  std::vector<std::array<Vec3, 7>> record_normals;
   std::vector<uint32_t> record_of_triangle;
   std::vector<Vec3> face_normals;          // oriented, per triangle
   std::vector<Vec3> edge_normals;          // per mesh edge
@@ -304,6 +308,7 @@ struct ProxySignedDistance::Impl {
   uint32_t flatten(const BuildNode* node, std::vector<uint32_t>& order);
   ClusterDipole dipole_of_leaf(uint32_t first, uint32_t count) const;
   Vec3 feature_normal(const TriangleRecord& r, int feature) const;
+  void tabulate_record_normals();
   uint32_t closest(const Vec3& x) const;
 
   // Closest record to x and its squared distance.
@@ -941,13 +946,21 @@ Vec3 ProxySignedDistance::Impl::feature_normal(const TriangleRecord& r, int feat
   return length2(n) > 0.0 ? n : face_normals[t];
 }
 
+void ProxySignedDistance::Impl::tabulate_record_normals() {
+  record_normals.resize(records.size());
+  for (size_t i = 0; i < records.size(); ++i)
+    for (int feature = kFace; feature <= kVertexC; ++feature)
+      record_normals[i][size_t(feature)] = feature_normal(records[i], feature);
+}
+
 uint32_t ProxySignedDistance::Impl::closest(const Vec3& x) const {
   double best2 = 0.0;
   return method == ClosestPointMethod::Bvh ? closest_record(x, best2) : closest_record_embree(x, best2);
 }
 
 ClosestPoint ProxySignedDistance::Impl::closest_point(const Vec3& x) const {
-  const TriangleRecord& r = records[closest(x)];
+  const uint32_t record = closest(x);
+  const TriangleRecord& r = records[record];
   const TriangleHit hit = closest_on_triangle(r, x);
   ClosestPoint out;
   out.point = hit.point;
@@ -956,7 +969,7 @@ ClosestPoint ProxySignedDistance::Impl::closest_point(const Vec3& x) const {
   out.feature = hit.feature == kFace     ? TriangleFeature::Face
                 : hit.feature <= kEdgeCA ? TriangleFeature::Edge
                                          : TriangleFeature::Vertex;
-  out.pseudonormal = feature_normal(r, hit.feature);
+  out.pseudonormal = record_normals[record][size_t(hit.feature)];
   return out;
 }
 
@@ -966,6 +979,7 @@ ProxySignedDistance::ProxySignedDistance(const ProxyMesh& mesh, ClosestPointMeth
   if (!impl_->device) throw std::runtime_error("Embree could not create a device");
   impl_->compute_normals();
   impl_->build_hierarchy();
+  impl_->tabulate_record_normals();
   if (method == ClosestPointMethod::EmbreePointQuery) impl_->build_embree_scene();
 }
 
@@ -973,11 +987,14 @@ ProxySignedDistance::~ProxySignedDistance() = default;
 
 FieldSample ProxySignedDistance::sample(const Vec3& x) const {
   const Impl& m = *impl_;
-  const TriangleRecord& r = m.records[m.closest(x)];
+  const uint32_t record = m.closest(x);
+  const TriangleRecord& r = m.records[record];
   const TriangleHit hit = closest_on_triangle(r, x);
   const Vec3 offset = x - hit.point;
   const double distance = glm::length(offset);
-  const Vec3 normal = m.feature_normal(r, hit.feature);
+  // A face's pseudonormal is its normal, in the record just read (zero only when degenerate).
+  const Vec3& normal = hit.feature == kFace && !(r.flags & kDegenerate) ? r.unit_normal
+                                                                        : m.record_normals[record][size_t(hit.feature)];
   const bool unreliable =
       m.winding_sign || (r.flags & (1u << (kUnreliableSignShift + unsigned(hit.feature))));
   double sign = 1.0;
