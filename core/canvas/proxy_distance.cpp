@@ -641,6 +641,7 @@ struct ClosestSearch {
   double bound_slack;
   uint32_t best;
   double best2;
+  double best_distance;  // sqrt(best2)
   float limit;        // on squared box distances
   float bound_limit;  // on squared triangle bounds (LeafBounds)
 
@@ -652,14 +653,16 @@ struct ClosestSearch {
     // Triangle bounds: every quantity in them is at most S = |x - centre| + diagonal and is
     // computed from single-precision data in a few operations, so each carries an error of a
     // few tens of float epsilons (6e-8) times S; the slack is ten times that.
-    bound_slack = 1e-5 * (glm::length(local) + diagonal);
+    // (|x - centre| is taken as its upper bound |x|₁, which needs no square root.)
+    bound_slack = 1e-5 * (std::abs(local.x) + std::abs(local.y) + std::abs(local.z) + diagonal);
     set_best(start, triangle_distance2(records[start], x));
   }
   void set_best(uint32_t record, double d2) {
     best = record, best2 = d2;
     // Single-precision box distances are compared with a little slack (the boxes are padded).
     limit = float(d2 * (1.0 + 1e-5));
-    const double reach = std::sqrt(d2) * (1.0 + 1e-5) + bound_slack;
+    best_distance = std::sqrt(d2);
+    const double reach = best_distance * (1.0 + 1e-5) + bound_slack;
     bound_limit = float(reach * reach);
   }
 
@@ -845,8 +848,10 @@ uint32_t ProxySignedDistance::Impl::closest_record(const Vec3& x, double& best2)
   }
   // Upper bound from the previous query's triangle.
   ClosestSearch search(records, leaf_bounds, x, centre, diagonal, cache.record);
-  const double bound = std::sqrt(search.best2);
-  bool local = cache.leaf_count >= 0 && glm::length(x - cache.centre) + bound <= cache.radius;
+  const double bound = search.best_distance;
+  // |x - centre| + bound <= radius, squared.
+  bool local = cache.leaf_count >= 0 && bound <= cache.radius &&
+               length2(x - cache.centre) <= (cache.radius - bound) * (cache.radius - bound);
   if (!local) {
     // Gather a new set around a point ahead along the last step, reaching a few steps beyond
     // the current query's bound; only for steps short against the leaves.
