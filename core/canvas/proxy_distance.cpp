@@ -466,7 +466,7 @@ void ProxySignedDistance::Impl::build_hierarchy() {
   RTCBuildArguments args = rtcDefaultBuildArguments();
   args.buildQuality = RTC_BUILD_QUALITY_MEDIUM;
   args.maxBranchingFactor = 4;
-  // Leaves of (up to) 4 triangles: a leaf's 4 triangles are tested at once (LeafPlanes), so the
+  // Leaves of (up to) 4 triangles: a leaf's 4 triangles are tested at once (LeafBounds), so the
   // SAH counts them in blocks of 4, and no leaf is split below 4. (With single-triangle costs
   // the builder made nearly every leaf one triangle: 4 times the records, a quarter of each
   // SIMD test used, twice the node visits.)
