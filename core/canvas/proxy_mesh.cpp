@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -75,7 +76,13 @@ ProxyMesh::ProxyMesh(std::vector<Vec3> vertices, std::vector<ProxyTriangle> tria
   topo.vertex_count = int(vertices_.size());
   topo.triangle_count = int(triangles_.size());
 
-  // Degenerate triangles and the enclosed volume.
+  // Degenerate triangles and the enclosed volume: the sum of the signed volumes of the
+  // tetrahedra from a centre to each triangle. The centre of the bounding box, not the origin:
+  // for a small mesh far from the origin those tetrahedra are huge and their sum would lose
+  // the mesh's volume to rounding (and could give it the wrong sign).
+  Vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  for (const Vec3& v : vertices_) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  const Vec3 centre = vertices_.empty() ? Vec3(0.0) : 0.5 * (lo + hi);
   degenerate_.assign(triangles_.size(), 0);
   for (size_t t = 0; t < triangles_.size(); ++t) {
     const Vec3& a = vertices_[size_t(triangles_[t][0])];
@@ -88,7 +95,7 @@ ProxyMesh::ProxyMesh(std::vector<Vec3> vertices, std::vector<ProxyTriangle> tria
       degenerate_[t] = 1;
       ++topo.degenerate_triangles;
     }
-    topo.signed_volume += glm::dot(a, glm::cross(b, c)) / 6.0;
+    topo.signed_volume += glm::dot(a - centre, glm::cross(b - centre, c - centre)) / 6.0;
   }
 
   // Undirected edges: sort the 3F half-edges by their vertex pair.

@@ -257,8 +257,8 @@ TEST(ProxySignedDistance, NeedlesSliversAndObtuseTrianglesAreExact) {
 TEST(ProxySignedDistance, DistancesToASmallFarAwayMeshAreExact) {
   // The bounds are single precision relative to the mesh's centre, with slack proportional to
   // the distance from it: a small sphere far from the origin, queried from nearby and from a
-  // distance 10⁴ times its radius. (Distances only: the mesh's signed volume, which orients
-  // the sign, is computed about the origin and loses this sphere's volume to rounding.)
+  // distance 10⁴ times its radius; signs included (the mesh's signed volume, which orients
+  // them, is summed about its bounding box's centre).
   MeshArrays m = test::geodesic_sphere(8, 1e-3, 0.1);
   for (Vec3& v : m.vertices) v += Vec3(1e3, -2e3, 5e2);
   const ProxySignedDistance proxy(m.mesh());
@@ -270,7 +270,7 @@ TEST(ProxySignedDistance, DistancesToASmallFarAwayMeshAreExact) {
     const double r = i % 3 == 0 ? 1e-3 * (1.0 + 0.05 * normal(rng)) : i % 3 == 1 ? 3e-3 : 10.0;
     points.push_back(Vec3(1e3, -2e3, 5e2) + r * d);
   }
-  expect_exact_in_order(proxy, points, "small far-away sphere", false);
+  expect_exact_in_order(proxy, points, "small far-away sphere");
 }
 
 }  // namespace

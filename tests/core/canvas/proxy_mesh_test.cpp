@@ -57,6 +57,18 @@ TEST(ProxyMesh, ClosedCubeIsAClosedManifoldWithItsVolume) {
   EXPECT_NEAR(test::l_shape_mesh().mesh().topology().signed_volume, 3.0, 1e-12);
 }
 
+// A small closed mesh far from the origin keeps its volume and so its orientation (summed
+// about the origin, the volume of a sphere of radius 1e-3 at 2000 units came out negative).
+TEST(ProxyMesh, SmallMeshFarFromTheOriginKeepsItsVolume) {
+  test::MeshArrays sphere = test::geodesic_sphere(6, 1e-3);
+  const double near_volume = sphere.mesh().topology().signed_volume;
+  EXPECT_GT(near_volume, 0.0);
+  for (Vec3& v : sphere.vertices) v += Vec3(1e3, -2e3, 5e2);
+  EXPECT_NEAR(sphere.mesh().topology().signed_volume, near_volume, 1e-6 * near_volume);
+  const test::MeshArrays box = test::box_mesh(Vec3(5e3, 5e3, 5e3), Vec3(5e3 + 1e-3, 5e3 + 2e-3, 5e3 + 3e-3));
+  EXPECT_NEAR(box.mesh().topology().signed_volume, 6e-9, 1e-14);
+}
+
 TEST(ProxyMesh, ReportsHolesNonManifoldEdgesVerticesAndOrientation) {
   MeshArrays open = test::cube_mesh();
   open.triangles.erase(open.triangles.begin(), open.triangles.begin() + 2);  // one face
