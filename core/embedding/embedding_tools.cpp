@@ -104,6 +104,7 @@ class Solve {
   }
 
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
+    ++evaluations_;
     values_ = x;
     hierarchical_to_values(values_);
     for (size_t k = 0; k < free_index_.size(); ++k) full_[free_index_[k]] = values_[Eigen::Index(k)];
@@ -116,6 +117,8 @@ class Solve {
       best_energy_ = energy, best_ = x;
     return std::isfinite(energy) ? energy : std::numeric_limits<double>::infinity();
   }
+
+  long evaluations() const { return evaluations_; }
 
   // Minimises; returns the iterations used and leaves the depths in *t.
   int run(const SolverSettings& settings, std::vector<double>* t) {
@@ -156,6 +159,7 @@ class Solve {
   double energy_scale_ = 1.0;
   double best_energy_ = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_;
+  long evaluations_ = 0;
 };
 
 // Minimises E over the free depths from `t`; returns the depths.
@@ -169,6 +173,7 @@ std::vector<double> solve_depths(const CanvasField& field, const std::vector<Str
   const EmbeddingObjective objective(field, rays, std::move(terms));
   Solve solve(objective, std::move(t), std::move(free));
   stats->solver_iterations += solve.run(solver, &t);
+  stats->objective_evaluations += solve.evaluations();
   stats->field_queries += objective.field_queries();
   stats->solve_queries += objective.field_queries();
   return t;
@@ -258,6 +263,7 @@ std::vector<double> solve_depths_on_samples(const CanvasField& field,
     round_solver.max_iterations = std::min(solver.max_iterations, kMaxRoundIterations);
     const int iterations = solve.run(round_solver, &window_t);
     stats->solver_iterations += iterations;
+    stats->objective_evaluations += solve.evaluations();
     // Farther than `trust`: the whole step is scaled back (so that it stays smooth).
     double largest = 0.0;
     for (size_t k = 0; k < m; ++k) largest = std::max(largest, std::abs(window_t[k] - before[k]));

@@ -47,6 +47,7 @@ struct EmbeddingStats {
   long refinement_queries = 0;
   long solve_queries = 0;
   int solver_iterations = 0; // L-BFGS iterations, summed over the output strokes
+  long objective_evaluations = 0;  // E and ∇E evaluations of those iterations' line searches
 };
 
 struct EmbeddingResult {

@@ -7,7 +7,8 @@
 // in the unit sphere, Table 3.1's largest proxy). Prints "name: value" lines: medians over 40
 // strokes of each kind (wall time, and _cpu_ms this thread's CPU time, steadier on a shared
 // machine), and the mean field queries per stroke (in all and by phase) to scale to other
-// query costs.
+// query costs. An argument runs only the figures whose name contains it (for profiling, e.g.
+// `impasto_bench_embedding_tools leaving_mesh_ms`; figures are named by their _ms line).
 #include "canvas/proxy_distance.h"
 #include "embedding/analytic_fields.h"
 #include "embedding/embedding_tools.h"
@@ -68,12 +69,13 @@ struct Measured {
   double queries;
   double trace_queries, refinement_queries, solve_queries;  // means per stroke, by phase
   double iterations;                                         // mean L-BFGS iterations
+  double evaluations;                                        // mean objective evaluations
 };
 
 Measured measure(const std::vector<PaintedStroke>& strokes,
                  const std::function<EmbeddingResult(const PaintedStroke&)>& embed) {
   std::vector<double> ms, cpu_ms;
-  Measured m{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  Measured m{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (const PaintedStroke& s : strokes) {
     EmbeddingStats stats;
     std::vector<double> cpu;
@@ -89,6 +91,7 @@ Measured measure(const std::vector<PaintedStroke>& strokes,
     m.refinement_queries += double(stats.refinement_queries);
     m.solve_queries += double(stats.solve_queries);
     m.iterations += double(stats.solver_iterations);
+    m.evaluations += double(stats.objective_evaluations);
   }
   std::sort(ms.begin(), ms.end());
   std::sort(cpu_ms.begin(), cpu_ms.end());
@@ -96,13 +99,15 @@ Measured measure(const std::vector<PaintedStroke>& strokes,
   m.median_cpu_ms = cpu_ms[cpu_ms.size() / 2];
   const double count = double(strokes.size());
   m.queries /= count, m.trace_queries /= count, m.refinement_queries /= count;
-  m.solve_queries /= count, m.iterations /= count;
+  m.solve_queries /= count, m.iterations /= count, m.evaluations /= count;
   return m;
 }
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const std::string only = argc > 1 ? argv[1] : "";
+  const auto wanted = [&](const std::string& figure) { return figure.find(only) != std::string::npos; };
   const Camera camera = bench_camera();
   const SphereField sphere(Vec3(0.0), 1.0);
   std::vector<SphereField> layers{sphere};
@@ -139,7 +144,7 @@ int main() {
   const struct { const char* suffix; const CanvasField* field; } fields[] = {{"", &sphere}, {"_mesh_cost", &costly}, {"_mesh", &mesh}};
   for (const auto& [suffix, field] : fields) {
     const std::string s = suffix;
-    std::printf("field%s_query_ns: %.1f\n", suffix, query_ns(*field));
+    if (wanted("field" + s + "_query_ns")) std::printf("field%s_query_ns: %.1f\n", suffix, query_ns(*field));
     const auto report = [&](const std::string& name, const Measured& m) {
       std::printf("%s%s_ms: %.3f\n", name.c_str(), s.c_str(), m.median_ms);
       std::printf("%s%s_cpu_ms: %.3f\n", name.c_str(), s.c_str(), m.median_cpu_ms);
@@ -147,17 +152,24 @@ int main() {
       std::printf("%s%s_queries_trace_refine_solve: %.0f %.0f %.0f\n", name.c_str(), s.c_str(),
                   m.trace_queries, m.refinement_queries, m.solve_queries);
       std::printf("%s%s_iterations: %.1f\n", name.c_str(), s.c_str(), m.iterations);
+      std::printf("%s%s_evaluations: %.1f\n", name.c_str(), s.c_str(), m.evaluations);
     };
-    report("embed_level_set", measure(inside, [&](const PaintedStroke& p) { return embed_level_set(*field, camera, p, {}); }));
-    report("embed_level_set_leaving", measure(leaving, [&](const PaintedStroke& p) { return embed_level_set(*field, camera, p, {}); }));
+    const auto run = [&](const std::string& name, const std::vector<PaintedStroke>& strokes,
+                         const std::function<EmbeddingResult(const PaintedStroke&)>& embed) {
+      if (wanted(name + s + "_ms")) report(name, measure(strokes, embed));
+    };
+    run("embed_level_set", inside, [&](const PaintedStroke& p) { return embed_level_set(*field, camera, p, {}); });
+    run("embed_level_set_leaving", leaving, [&](const PaintedStroke& p) { return embed_level_set(*field, camera, p, {}); });
     // Smoothness kept off the silhouette: the largest turning angle of any leaving stroke.
-    double largest_turn_deg = 0.0;
-    for (const PaintedStroke& p : leaving)
-      for (const EmbeddedStroke& e : embed_level_set(*field, camera, p, {}).strokes)
-        largest_turn_deg = std::max(largest_turn_deg, test::largest_turn(e.position) * 180.0 / 3.141592653589793);
-    std::printf("embed_level_set_leaving%s_largest_turn_deg: %.2f\n", suffix, largest_turn_deg);
-    report("embed_hair", measure(hairs, [&](const PaintedStroke& p) { return embed_hair(*field, camera, p, cross); }));
-    report("embed_feather", measure(hairs, [&](const PaintedStroke& p) { return embed_feather(*field, camera, p, cross); }));
+    if (wanted("embed_level_set_leaving" + s + "_largest_turn_deg")) {
+      double largest_turn_deg = 0.0;
+      for (const PaintedStroke& p : leaving)
+        for (const EmbeddedStroke& e : embed_level_set(*field, camera, p, {}).strokes)
+          largest_turn_deg = std::max(largest_turn_deg, test::largest_turn(e.position) * 180.0 / 3.141592653589793);
+      std::printf("embed_level_set_leaving%s_largest_turn_deg: %.2f\n", suffix, largest_turn_deg);
+    }
+    run("embed_hair", hairs, [&](const PaintedStroke& p) { return embed_hair(*field, camera, p, cross); });
+    run("embed_feather", hairs, [&](const PaintedStroke& p) { return embed_feather(*field, camera, p, cross); });
   }
   if (sink == 12345.0) std::printf("\n");
   return 0;
