@@ -56,13 +56,29 @@ double RayFieldModel::curvature(size_t ray, size_t k) const {
 void RayFieldModel::evaluate(size_t ray, double t, double* value, double* slope) const {
   const std::vector<RaySample>& s = samples_[ray];
   if (s.empty()) throw std::logic_error("RayFieldModel: ray without samples");
+  const size_t above = size_t(std::lower_bound(s.begin(), s.end(), t,
+                                               [](const RaySample& a, double x) { return a.t < x; }) -
+                              s.begin());
+  if (above > 0 && above < s.size()) {
+    // Between two samples (a.t < t <= b.t): the cubic Hermite interpolant of their values and
+    // slopes, in u = (t - a.t) / h.
+    const RaySample& a = s[above - 1];
+    const RaySample& b = s[above];
+    const double h = b.t - a.t, u = (t - a.t) / h, u2 = u * u, u3 = u2 * u;
+    *value = (2 * u3 - 3 * u2 + 1) * a.value + (u3 - 2 * u2 + u) * h * a.slope +
+             (3 * u2 - 2 * u3) * b.value + (u3 - u2) * h * b.slope;
+    *slope = 6 * (u2 - u) * (a.value - b.value) / h + (3 * u2 - 4 * u + 1) * a.slope +
+             (3 * u2 - 2 * u) * b.slope;
+    return;
+  }
   const size_t k = nearest_sample(s, t);
   double c = curvature(ray, k);
-  // One sample: the curvature of the nearest ray with two, at its sample nearest to t.
+  // One sample: the curvature of the nearest ray with two, at its sample nearest to this
+  // ray's (not to t: the curvature is then one number along the ray, and the model smooth).
   for (size_t d = 1; c < 0.0 && d <= 8; ++d) {
     for (const size_t r : {ray - d, ray + d}) {  // ray - d wraps past 0 to a huge index
       if (r >= samples_.size() || samples_[r].size() < 2) continue;
-      c = curvature(r, nearest_sample(samples_[r], t));
+      c = curvature(r, nearest_sample(samples_[r], s[k].t));
       break;
     }
   }

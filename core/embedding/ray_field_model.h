@@ -33,11 +33,17 @@ class RayFieldModel {
   // |t - the nearest sample's t| on ray i (infinite without samples).
   double distance_to_sample(size_t ray, double t) const;
 
-  // The model of f_i at t and its derivative: the quadratic through the nearest sample k (in
-  // t) with its value and slope, of curvature the slopes' secant between k and the next
-  // nearest sample (clamped to >= 0: across the silhouette f_i is convex along the ray, and a
-  // concave model would send a point off along its ray), or of the nearest ray within 8 that has
-  // two samples when ray i has one (else 0). Exact (value and slope) at every sample. Requires a sample.
+  // The model of f_i at t and its derivative. Between two samples: the cubic Hermite
+  // interpolant of their values and slopes. Before the first or after the last: the quadratic
+  // through that end sample with its value and slope, of curvature the slopes' secant between
+  // it and its neighbour (clamped to >= 0: across the silhouette f_i is convex along the ray,
+  // and a concave model would send a point off along its ray), or, when ray i has one sample,
+  // the curvature of the nearest ray within 8 that has two, at its sample nearest to ray i's
+  // (else 0). Exact (value and slope) at every sample,
+  // and continuous in value and slope along t: the strong Wolfe line searches of the solve
+  // need a continuous derivative (with the nearest sample's quadratic alone, whose slope jumps
+  // halfway between samples, a third of the leaving strokes' line searches on a mesh proxy ran
+  // out of their 40 evaluations there). Requires a sample.
   void evaluate(size_t ray, double t, double* value, double* slope) const;
 
  private:

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 namespace impasto {
 namespace {
@@ -56,6 +59,52 @@ TEST(RayFieldModel, ExactAtSamplesAndCloseBetween) {
   // Non-finite samples are ignored.
   model.add(1, {5.2, NAN, 0.0});
   EXPECT_EQ(model.sample_count(1), 1u);
+}
+
+
+// Between two samples the model is the cubic Hermite interpolant: a cubic is reproduced
+// exactly there, in value and slope.
+TEST(RayFieldModel, ReproducesACubicBetweenSamples) {
+  const auto f = [](double t) { return 0.2 + 0.5 * (t - 4.0) - 0.7 * std::pow(t - 4.0, 2) + 0.9 * std::pow(t - 4.0, 3); };
+  const auto df = [](double t) { return 0.5 - 1.4 * (t - 4.0) + 2.7 * std::pow(t - 4.0, 2); };
+  RayFieldModel model(1);
+  for (double t : {3.8, 4.05, 4.5}) model.add(0, {t, f(t), df(t)});
+  for (double t = 3.8; t <= 4.5; t += 0.01) {
+    double value, slope;
+    model.evaluate(0, t, &value, &slope);
+    EXPECT_NEAR(value, f(t), 1e-12) << t;
+    EXPECT_NEAR(slope, df(t), 1e-11) << t;
+  }
+}
+
+// The solve's strong Wolfe line searches need E to be continuously differentiable: the model
+// is continuous in value and slope along t, at its samples and between them, also for samples
+// of a field with kinks (a mesh proxy's f along a ray) and for a ray with a single sample.
+TEST(RayFieldModel, ContinuousInValueAndSlope) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RayFieldModel model(2);
+  std::vector<double> ts;
+  for (int k = 0; k < 12; ++k) {
+    const double t = 5.0 + u(rng);
+    ts.push_back(t);
+    model.add(0, {t, 0.3 * u(rng), u(rng)});  // values and slopes of no smooth function
+  }
+  model.add(1, {5.0, 0.1, -0.3});
+  std::sort(ts.begin(), ts.end());
+  for (size_t k = 0; k + 1 < 12; ++k) ts.push_back(0.5 * (ts[k] + ts[k + 1]));  // halfway
+  ts.push_back(3.5), ts.push_back(6.5);  // beyond the samples
+  const double eps = 1e-9;
+  for (size_t ray : {size_t(0), size_t(1)})
+    for (double t : ts) {
+      double v0, s0, v1, s1;
+      model.evaluate(ray, t - eps, &v0, &s0);
+      model.evaluate(ray, t + eps, &v1, &s1);
+      // The slope of the model between close samples can be large, its second derivative too:
+      // bounds that any jump (of the order of the data, 0.1-1) would break by far.
+      EXPECT_LT(std::abs(v1 - v0), 1e-5) << "ray " << ray << " t " << t;
+      EXPECT_LT(std::abs(s1 - s0), 1e-3) << "ray " << ray << " t " << t;
+    }
 }
 
 }  // namespace
