@@ -198,9 +198,11 @@ constexpr double kSampleStepTolerance = 2e-5;
 // the ray, its level term only bends the stroke towards the closest approach, and E is flat;
 // as fine a tolerance as for the hits only adds rounds that move the points by a hair, and
 // these queries, far off the surface, are a mesh proxy's dearest. (Benchmark's leaving strokes
-// on the mesh: 5e-4 / 2e-3 / 5e-3 take 247 / 135 / 75 solve queries for a largest turning
-// angle of 10.8° / 11.1° / 15.1°.)
-constexpr double kMissSampleStepTolerance = 2e-3;
+// on the mesh, with the model's Hermite cubic between samples: 2e-3 / 1e-2 take 129 / 65
+// solve queries; E of the results, with the field itself, is 1e-5 / 5e-5 above that of 5e-4
+// (relative), the mean largest turning angle of a stroke stays at 7.6-7.8° and the largest at
+// 10.5-10.6°. With the nearest sample's quadratic, 5e-3 had left corners of 15°.)
+constexpr double kMissSampleStepTolerance = 1e-2;
 // The rounds stop when the model predicted the field within this (relative to the mean
 // depth) at every point it sampled: the next round would minimise nearly the same model.
 constexpr double kModelSurpriseTolerance = 2e-5;

@@ -101,7 +101,7 @@ struct LevelSetTool {
   double off_silhouette_relative_decrease = 1e-6;
   // The solve samples the field only where the points move to (ray_field_model.h): rounds of
   // L-BFGS on a model of f along each ray, each round followed by a field query per point that
-  // moved (points already within 2e-5 of the mean depth of a sample need none; 2e-3 off the
+  // moved (points already within 2e-5 of the mean depth of a sample need none; 1e-2 off the
   // silhouette), at most 8 rounds; the rounds stop early once a round's L-BFGS converged
   // within its step bound and the model predicted f at every new sample within 2e-5 of the
   // mean depth. The painted points' rays are traced together
