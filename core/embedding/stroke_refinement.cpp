@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace impasto {
 
@@ -26,21 +27,21 @@ Vec2 four_point_midpoint(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2
 }
 
 std::vector<double> initial_depths(const std::vector<StrokeSample>& samples) {
-  std::vector<LevelTrace> traces;
-  std::vector<double> arc;
-  traces.reserve(samples.size());
-  arc.reserve(samples.size());
+  // Scratch kept per thread (this runs twice per refinement pass): traces holding only the
+  // fields fill_missed_depths reads, not the samples and balls.
+  thread_local std::vector<LevelTrace> traces;
+  thread_local std::vector<double> arc;
+  traces.resize(samples.size());
+  arc.resize(samples.size());
   double length = 0.0;
   for (size_t i = 0; i < samples.size(); ++i) {
     if (i > 0) length += glm::length(samples[i].pixel - samples[i - 1].pixel);
-    // The fields fill_missed_depths reads (not the samples and balls: this runs every pass).
-    LevelTrace trace;
+    LevelTrace& trace = traces[i];
     trace.hit = samples[i].trace.hit;
     trace.t = samples[i].trace.t;
     trace.closest_t = samples[i].trace.closest_t;
     trace.closest_distance = samples[i].trace.closest_distance;
-    traces.push_back(trace);
-    arc.push_back(length);
+    arc[i] = length;
   }
   return fill_missed_depths(traces, arc);
 }
@@ -131,16 +132,19 @@ void refine_piece(const Refiner& refiner, std::vector<StrokeSample> piece, size_
       if (i >= n) return 2.0 * piece[n - 1].pixel - piece[n - 2].pixel;
       return piece[i].pixel;
     };
+    // The points move into `refined` (their traces' samples and balls are not copied); a
+    // moved-from point keeps its pixel and pressure, all that pixel() reads of it later.
     std::vector<StrokeSample> refined;
     std::vector<int> inserted;  // index in `refined` of each new point
     refined.reserve(n + split.size());
     size_t next = 0;
     for (int i = 0; i < n; ++i) {
-      refined.push_back(piece[i]);
+      refined.push_back(std::move(piece[i]));
       if (next < split.size() && split[next] == i) {
         const Vec2 p = four_point_midpoint(pixel(i - 1), pixel(i), pixel(i + 1), pixel(i + 2));
-        refined.push_back(refiner.sample_at(p, 0.5 * (piece[i].pressure + piece[i + 1].pressure),
-                                            piece[i], piece[i + 1]));
+        const StrokeSample& a = refined.back();
+        refined.push_back(refiner.sample_at(p, 0.5 * (a.pressure + piece[i + 1].pressure), a,
+                                            piece[i + 1]));
         inserted.push_back(int(refined.size()) - 1);
         ++next;
       }
@@ -154,8 +158,10 @@ void refine_piece(const Refiner& refiner, std::vector<StrokeSample> piece, size_
       if (!(shorter < settings.silhouette_ratio * lengths[split[s]])) continue;
       const int a = refined_lengths[m] >= refined_lengths[m - 1] ? m : m - 1;  // the bridge
       const auto [near, far] = refiner.converge_bridge(refined[a], refined[a + 1]);
-      std::vector<StrokeSample> first(refined.begin(), refined.begin() + a + 1);
-      std::vector<StrokeSample> rest(refined.begin() + a + 1, refined.end());
+      std::vector<StrokeSample> first(std::make_move_iterator(refined.begin()),
+                                      std::make_move_iterator(refined.begin() + a + 1));
+      std::vector<StrokeSample> rest(std::make_move_iterator(refined.begin() + a + 1),
+                                     std::make_move_iterator(refined.end()));
       if (near.pixel != first.back().pixel) first.push_back(near);
       if (far.pixel != rest.front().pixel) rest.insert(rest.begin(), far);
       refine_piece(refiner, std::move(first), budget, pieces);
