@@ -26,6 +26,7 @@ EmbeddingObjective::EmbeddingObjective(const CanvasField& field, std::vector<Vie
   point_gradient_.resize(n + 1);
   segments_.resize(n + 1);
   segment_lengths_.resize(n + 1);
+  segment_inverse_lengths_.resize(n + 1);
 }
 
 double EmbeddingObjective::level_term(const Eigen::VectorXd& t, Eigen::VectorXd* gradient) const {
@@ -62,26 +63,29 @@ double EmbeddingObjective::angle_term(const Eigen::VectorXd& t, Eigen::VectorXd*
   for (int j = 0; j < m; ++j) point_gradient_[j] = Vec3(0.0);
   const auto scale = [&](int j) { return j < first ? 0.0 : std::abs(t[j - first]); };
 
-  // Each segment and its length once (segment k is p_{k+1} - p_k, in the angles k-1 and k).
+  // Each segment's length and direction once (segment k is p_{k+1} - p_k, in the angles k-1
+  // and k): with u = a / |a|, D = u_a . u_b and its derivatives need no further division.
   for (int k = 0; k + 1 < m; ++k) {
-    segments_[k] = points_[k + 1] - points_[k];
-    segment_lengths_[k] = std::sqrt(glm::dot(segments_[k], segments_[k]));
+    const Vec3 segment = points_[k + 1] - points_[k];
+    const double length = std::sqrt(glm::dot(segment, segment));
+    segment_lengths_[k] = length;
+    segment_inverse_lengths_[k] = length > 0.0 ? 1.0 / length : 0.0;  // (0: skipped below)
+    segments_[k] = segment * segment_inverse_lengths_[k];
   }
   double energy = 0.0;
   for (int k = 0; k + 2 < m; ++k) {
-    const Vec3& a = segments_[k];
-    const Vec3& b = segments_[k + 1];
     const double la = segment_lengths_[k], lb = segment_lengths_[k + 1];
     const double tiny = 1e-12 * (1.0 + scale(k) + scale(k + 1) + scale(k + 2));
     if (!(la > tiny) || !(lb > tiny)) continue;
-    const double inv = 1.0 / (la * lb);
-    const double D = glm::dot(a, b) * inv;
+    const Vec3& ua = segments_[k];
+    const Vec3& ub = segments_[k + 1];
+    const double D = glm::dot(ua, ub);
     energy += (1.0 - D) * (1.0 - D);
     if (!gradient) continue;
-    // dD/da = b / (|a||b|) - D a / |a|^2, dD/db = a / (|a||b|) - D b / |b|^2 (the product rule
-    // of lines 757-780, in vector form); d(1 - D)^2 = -2 (1 - D) dD (Eq. 3.7).
-    const Vec3 dD_da = b * inv - D * a / (la * la);
-    const Vec3 dD_db = a * inv - D * b / (lb * lb);
+    // dD/da = (u_b - D u_a) / |a|, dD/db = (u_a - D u_b) / |b| (the product rule of lines
+    // 757-780, in vector form); d(1 - D)^2 = -2 (1 - D) dD (Eq. 3.7).
+    const Vec3 dD_da = (ub - D * ua) * segment_inverse_lengths_[k];
+    const Vec3 dD_db = (ua - D * ub) * segment_inverse_lengths_[k + 1];
     const double factor = -2.0 * (1.0 - D);
     point_gradient_[k] -= factor * dD_da;
     point_gradient_[k + 1] += factor * (dD_da - dD_db);

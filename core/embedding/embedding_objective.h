@@ -69,8 +69,8 @@ class EmbeddingObjective {
   const RayFieldModel* model_ = nullptr;
   mutable std::vector<Vec3> points_;  // scratch: p_0 (if any), p_1..p_n
   mutable std::vector<Vec3> point_gradient_;
-  mutable std::vector<Vec3> segments_;          // scratch: p_{k+1} - p_k
-  mutable std::vector<double> segment_lengths_;
+  mutable std::vector<Vec3> segments_;          // scratch: (p_{k+1} - p_k) / |p_{k+1} - p_k|
+  mutable std::vector<double> segment_lengths_, segment_inverse_lengths_;
   mutable Eigen::VectorXd term_gradient_;  // scratch of operator()
 };
 
