@@ -104,6 +104,7 @@ class Solve {
   }
 
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
+    ++evaluations_;
     values_ = x;
     hierarchical_to_values(values_);
     for (size_t k = 0; k < free_index_.size(); ++k) full_[free_index_[k]] = values_[Eigen::Index(k)];
@@ -116,6 +117,8 @@ class Solve {
       best_energy_ = energy, best_ = x;
     return std::isfinite(energy) ? energy : std::numeric_limits<double>::infinity();
   }
+
+  long evaluations() const { return evaluations_; }
 
   // Minimises; returns the iterations used and leaves the depths in *t.
   int run(const SolverSettings& settings, std::vector<double>* t) {
@@ -156,6 +159,7 @@ class Solve {
   double energy_scale_ = 1.0;
   double best_energy_ = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_;
+  long evaluations_ = 0;
 };
 
 // Minimises E over the free depths from `t`; returns the depths.
@@ -169,6 +173,7 @@ std::vector<double> solve_depths(const CanvasField& field, const std::vector<Str
   const EmbeddingObjective objective(field, rays, std::move(terms));
   Solve solve(objective, std::move(t), std::move(free));
   stats->solver_iterations += solve.run(solver, &t);
+  stats->objective_evaluations += solve.evaluations();
   stats->field_queries += objective.field_queries();
   stats->solve_queries += objective.field_queries();
   return t;
@@ -193,9 +198,11 @@ constexpr double kSampleStepTolerance = 2e-5;
 // the ray, its level term only bends the stroke towards the closest approach, and E is flat;
 // as fine a tolerance as for the hits only adds rounds that move the points by a hair, and
 // these queries, far off the surface, are a mesh proxy's dearest. (Benchmark's leaving strokes
-// on the mesh: 5e-4 / 2e-3 / 5e-3 take 247 / 135 / 75 solve queries for a largest turning
-// angle of 10.8° / 11.1° / 15.1°.)
-constexpr double kMissSampleStepTolerance = 2e-3;
+// on the mesh, with the model's Hermite cubic between samples: 2e-3 / 1e-2 take 129 / 65
+// solve queries; E of the results, with the field itself, is 1e-5 / 5e-5 above that of 5e-4
+// (relative), the mean largest turning angle of a stroke stays at 7.6-7.8° and the largest at
+// 10.5-10.6°. With the nearest sample's quadratic, 5e-3 had left corners of 15°.)
+constexpr double kMissSampleStepTolerance = 1e-2;
 // The rounds stop when the model predicted the field within this (relative to the mean
 // depth) at every point it sampled: the next round would minimise nearly the same model.
 constexpr double kModelSurpriseTolerance = 2e-5;
@@ -258,6 +265,7 @@ std::vector<double> solve_depths_on_samples(const CanvasField& field,
     round_solver.max_iterations = std::min(solver.max_iterations, kMaxRoundIterations);
     const int iterations = solve.run(round_solver, &window_t);
     stats->solver_iterations += iterations;
+    stats->objective_evaluations += solve.evaluations();
     // Farther than `trust`: the whole step is scaled back (so that it stays smooth).
     double largest = 0.0;
     for (size_t k = 0; k < m; ++k) largest = std::max(largest, std::abs(window_t[k] - before[k]));

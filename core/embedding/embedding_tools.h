@@ -47,6 +47,7 @@ struct EmbeddingStats {
   long refinement_queries = 0;
   long solve_queries = 0;
   int solver_iterations = 0; // L-BFGS iterations, summed over the output strokes
+  long objective_evaluations = 0;  // E and ∇E evaluations of those iterations' line searches
 };
 
 struct EmbeddingResult {
@@ -100,7 +101,7 @@ struct LevelSetTool {
   double off_silhouette_relative_decrease = 1e-6;
   // The solve samples the field only where the points move to (ray_field_model.h): rounds of
   // L-BFGS on a model of f along each ray, each round followed by a field query per point that
-  // moved (points already within 2e-5 of the mean depth of a sample need none; 2e-3 off the
+  // moved (points already within 2e-5 of the mean depth of a sample need none; 1e-2 off the
   // silhouette), at most 8 rounds; the rounds stop early once a round's L-BFGS converged
   // within its step bound and the model predicted f at every new sample within 2e-5 of the
   // mean depth. The painted points' rays are traced together
