@@ -558,8 +558,9 @@ void MotionRenderer::coverage_fragments(const Vec2* pixels, int count,
   if (intersectors_.size() != objects_.size())
     throw std::logic_error("MotionRenderer::prepare() must run first");
   if (count < 1 || count > TaoIntersector::kPacketRays)
-    throw std::invalid_argument("coverage_fragments: 1 to 4 pixels at once, not " +
-                                std::to_string(count));
+    throw std::invalid_argument("coverage_fragments: 1 to " +
+                                std::to_string(TaoIntersector::kPacketRays) +
+                                " pixels at once, not " + std::to_string(count));
   thread_local PacketWorkspace b;
   const std::vector<std::pair<int, int>>* intervals[TaoIntersector::kPacketRays];
   std::vector<std::vector<TaoHit>>* hits[TaoIntersector::kPacketRays];
@@ -607,8 +608,8 @@ void MotionRenderer::render_block(int x0, int y0, int x1, int y1, CoveragePixel*
   thread_local BlockWorkspace b;
   const int n = rays_per_side_;
   const int width = x1 - x0, pixels = width * (y1 - y0);
-  Vec4 sum[4];
-  double depth[4];
+  Vec4 sum[kBlockWidth * kBlockHeight];
+  double depth[kBlockWidth * kBlockHeight];
   // Every pixel's rays, pixel by pixel (so that packets hold neighbouring rays: the block's
   // pixels, or one pixel's sub-pixel rays), each pixel's in row order.
   b.positions.clear();
@@ -648,11 +649,11 @@ void MotionRenderer::render_block(int x0, int y0, int x1, int y1, CoveragePixel*
 void MotionRenderer::render_tile(int index) {
   const PixelRect tile = grid_.tile(index);
   const PixelRect& w = grid_.window();
-  // Blocks of 2 x 2 pixels, whose rays go through the TAOs together.
-  for (int y0 = tile.y0; y0 < tile.y1(); y0 += 2)
-    for (int x0 = tile.x0; x0 < tile.x1(); x0 += 2) {
-      const int x1 = std::min(x0 + 2, tile.x1()), y1 = std::min(y0 + 2, tile.y1());
-      CoveragePixel block[4];
+  for (int y0 = tile.y0; y0 < tile.y1(); y0 += kBlockHeight)
+    for (int x0 = tile.x0; x0 < tile.x1(); x0 += kBlockWidth) {
+      const int x1 = std::min(x0 + kBlockWidth, tile.x1());
+      const int y1 = std::min(y0 + kBlockHeight, tile.y1());
+      CoveragePixel block[kBlockWidth * kBlockHeight];
       render_block(x0, y0, x1, y1, block);
       for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {

@@ -39,6 +39,11 @@ struct MotionRenderSettings {
 
 class MotionRenderer {
  public:
+  // Tiles are rendered in blocks of kBlockWidth x kBlockHeight pixels, whose rays (one per
+  // pixel) go through the TAOs as one ray packet.
+  static constexpr int kBlockWidth = 4, kBlockHeight = 2;
+  static_assert(kBlockWidth * kBlockHeight == TaoIntersector::kPacketRays);
+
   // `window` is the part of the full frame to render; empty = the whole frame. Throws
   // std::invalid_argument on a missing TAO, an invalid effect (validate_motion_effect), a
   // non-square or non-positive ray count, a negative time step or a window outside the frame.
@@ -63,7 +68,8 @@ class MotionRenderer {
   // coordinate `pixel`, before compositing (for a renderer that merges them with other kinds of
   // fragment, front to back). prepare() must have run. Thread-safe.
   std::vector<CoverageFragment> coverage_fragments(const Vec2& pixel) const;
-  // The same for `count` (1 to 4) pixel coordinates at once, into *out[i] for pixels[i]: their
+  // The same for `count` (1 to TaoIntersector::kPacketRays) pixel coordinates at once, into
+  // *out[i] for pixels[i]: their
   // rays go through the TAOs as one ray packet, faster for neighbouring rays. Throws
   // std::invalid_argument for another count.
   void coverage_fragments(const Vec2* pixels, int count,
@@ -85,7 +91,7 @@ class MotionRenderer {
 
  private:
   void render_tile(int index);
-  // Renders the pixels [x0, x1) x [y0, y1) of the full frame (at most 2 x 2) into out (row
+  // Renders the pixels [x0, x1) x [y0, y1) of the full frame (at most a block) into out (row
   // by row): their rays go through the TAOs in packets.
   void render_block(int x0, int y0, int x1, int y1, CoveragePixel* out) const;
 

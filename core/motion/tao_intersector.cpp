@@ -275,7 +275,7 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
   CollectContext c{{}, &tao_, 0, {}};
   rtcInitIntersectContext(&c.context);
   size_t first_hit[kPacketRays] = {};
-  alignas(16) int valid[kPacketRays] = {};
+  alignas(32) int valid[kPacketRays] = {};
   int first_chunk = std::numeric_limits<int>::max(), last_chunk = -1;
   for (int i = 0; i < count; ++i) {
     const TaoRay& ray = rays[i];
@@ -312,7 +312,7 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     }
   } else {
     c.context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // rays of neighbouring pixels
-    RTCRayHit4 packet;
+    RTCRayHit8 packet;
     for (int i = 0; i < kPacketRays; ++i) {
       const TaoRay& ray = rays[std::min(i, count - 1)];  // unused lanes are invalid copies
       packet.ray.org_x[i] = float(ray.origin.x);
@@ -332,8 +332,8 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     }
     for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
       c.chunk_first_sample = chunk * kChunkSamples;
-      rtcIntersect4(valid, impl_->triangle_chunks[size_t(chunk)], &c.context, &packet);
-      rtcIntersect4(valid, impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &packet);
+      rtcIntersect8(valid, impl_->triangle_chunks[size_t(chunk)], &c.context, &packet);
+      rtcIntersect8(valid, impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &packet);
     }
   }
   for (int i = 0; i < count; ++i) sort_and_deduplicate(*hits[i], first_hit[i]);

@@ -125,14 +125,17 @@ void MergedFrameRenderer::render_tile(int index) {
   std::vector<CoverageFragment> fragments[kPacket];
   std::vector<CoverageFragment>* packet_fragments[kPacket];
   for (int i = 0; i < kPacket; ++i) packet_fragments[i] = &fragments[i];
-  // Blocks of 2 x 2 pixels, whose rays go through the motion renderer in packets of
+  // Blocks of pixels (MotionRenderer's), whose rays go through the motion renderer in packets of
   // neighbouring rays (the block's pixels, or one pixel's sub-pixel rays).
-  for (int y0 = tile.y0; y0 < tile.y1(); y0 += 2)
-    for (int x0 = tile.x0; x0 < tile.x1(); x0 += 2) {
-      const int x1 = std::min(x0 + 2, tile.x1()), y1 = std::min(y0 + 2, tile.y1());
+  constexpr int kBlockWidth = MotionRenderer::kBlockWidth;
+  constexpr int kBlockHeight = MotionRenderer::kBlockHeight;
+  for (int y0 = tile.y0; y0 < tile.y1(); y0 += kBlockHeight)
+    for (int x0 = tile.x0; x0 < tile.x1(); x0 += kBlockWidth) {
+      const int x1 = std::min(x0 + kBlockWidth, tile.x1());
+      const int y1 = std::min(y0 + kBlockHeight, tile.y1());
       const int block_width = x1 - x0, pixels = block_width * (y1 - y0);
-      Vec4 sum[4];
-      double depth[4];
+      Vec4 sum[kBlockWidth * kBlockHeight];
+      double depth[kBlockWidth * kBlockHeight];
       positions.clear();
       pixel_of_ray.clear();
       for (int p = 0; p < pixels; ++p) {

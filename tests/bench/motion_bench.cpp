@@ -105,7 +105,7 @@ double thread_cpu_seconds() {
 
 // The ray casts alone ("--rays"): the view ray through every pixel center of the frame, every
 // TAO hit over the intervals the scene's effects read (the union of their time ranges), on one
-// thread, in packets of the 2x2 pixels as the renderer casts them (`single`: one ray at a
+// thread, in packets of 4x2 pixels as the renderer casts them (`single`: one ray at a
 // time). Prints NAME_rays_cpu_s (or NAME_single_rays_cpu_s; thread CPU seconds, scene build
 // excluded), NAME_hits and NAME_rays_tao_mib (the TAO and its Embree scenes); with
 // `dump_path`, writes every hit (pixel index, then the TaoHit fields) in pixel order to that
@@ -123,18 +123,20 @@ void intersect_only(const char* name, const Scene& scene, bool single, const std
   const TaoIntersector intersector(tao);
   std::FILE* dump = dump_path.empty() ? nullptr : std::fopen(dump_path.c_str(), "wb");
   const Camera& camera = scene.camera;
-  // The hits of two rows of pixels, those of pixel (x, y0 + k) at row_hits[k * width + x].
-  std::vector<std::vector<TaoHit>> row_hits(2 * size_t(camera.width()));
+  // The hits of a row of blocks, those of pixel (x, y0 + k) at row_hits[k * width + x].
+  constexpr int kBlockWidth = MotionRenderer::kBlockWidth;
+  constexpr int kBlockHeight = MotionRenderer::kBlockHeight;
+  std::vector<std::vector<TaoHit>> row_hits(kBlockHeight * size_t(camera.width()));
   long long hit_count = 0;
   const double start = thread_cpu_seconds();
-  for (int y0 = 0; y0 < camera.height(); y0 += 2) {
-    const int rows = std::min(2, camera.height() - y0);
-    for (int x0 = 0; x0 < camera.width(); x0 += 2) {
+  for (int y0 = 0; y0 < camera.height(); y0 += kBlockHeight) {
+    const int rows = std::min(kBlockHeight, camera.height() - y0);
+    for (int x0 = 0; x0 < camera.width(); x0 += kBlockWidth) {
       TaoRay rays[TaoIntersector::kPacketRays];
       std::vector<TaoHit>* hits[TaoIntersector::kPacketRays];
       int count = 0;
       for (int k = 0; k < rows; ++k)
-        for (int x = x0; x < std::min(x0 + 2, camera.width()); ++x) {
+        for (int x = x0; x < std::min(x0 + kBlockWidth, camera.width()); ++x) {
           const Vec2 pixel(x + 0.5, y0 + k + 0.5);
           const Vec3 origin = camera.unproject(pixel, 0.0);
           rays[count] = {origin, camera.unproject(pixel, 1.0) - origin, camera.clip_start(),

@@ -579,7 +579,7 @@ TEST(MotionRenderer, SubPixelRaysAverageCoverage) {
   EXPECT_FLOAT_EQ(shifted.combined().at(20, 15).a, 0.5f);
 }
 
-// render() traces 2 x 2 blocks of pixels (or one pixel's sub-pixel rays) as ray packets;
+// render() traces blocks of 4 x 2 pixels (or two pixels' sub-pixel rays) as ray packets;
 // render_pixel traces one pixel's rays alone. Both give the same pixels, bit for bit, also
 // in the partial blocks at the edges of odd-sized tiles and windows, and with speed lines,
 // which only some pixels trace (TaoIntersector's packet test checks rays with different

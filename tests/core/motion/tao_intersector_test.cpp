@@ -135,7 +135,8 @@ TEST(TaoIntersector, IntervalRangeKeepsOnlyItsPatches) {
 }
 
 // Rays of neighbouring pixels cast as one packet, each with its own interval range (some
-// empty), report exactly the hits each ray reports alone, in the same order; 1 to 4 rays.
+// empty), report exactly the hits each ray reports alone, in the same order; 1 to
+// kPacketRays rays.
 TEST(TaoIntersector, PacketsReportTheHitsOfEachRayAlone) {
   for (const Vec3& offset : {Vec3(0.0), Vec3(1000.0, -700.0, 300.0)}) {
     const auto tao = moving_sphere(offset);
@@ -146,7 +147,7 @@ TEST(TaoIntersector, PacketsReportTheHitsOfEachRayAlone) {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     int hits_compared = 0;
     for (int trial = 0; trial < 400; ++trial) {
-      // Rays from one eye through a 2 x 2 block of a pixel grid over the object's path.
+      // Rays from one eye through a block of a pixel grid (2 wide) over the object's path.
       const Vec3 eye = offset + Vec3(0.0, 0.0, 8.0);
       const Vec3 corner = offset + Vec3(-3.2 + 6.4 * unit(random), -1.5 + 3.0 * unit(random), 0.0);
       const double pixel = 0.01 + 0.05 * unit(random);
@@ -180,10 +181,12 @@ TEST(TaoIntersector, PacketsReportTheHitsOfEachRayAlone) {
   }
   const auto tao = moving_sphere(Vec3(0.0));
   const TaoIntersector intersector(*tao);
-  TaoRay rays[5] = {};
-  std::vector<TaoHit> hits[5];
-  std::vector<TaoHit>* out[5] = {&hits[0], &hits[1], &hits[2], &hits[3], &hits[4]};
-  EXPECT_THROW(intersector.intersect_packet(rays, 5, out), std::invalid_argument);
+  constexpr int kTooMany = TaoIntersector::kPacketRays + 1;
+  TaoRay rays[kTooMany] = {};
+  std::vector<TaoHit> hits[kTooMany];
+  std::vector<TaoHit>* out[kTooMany];
+  for (int i = 0; i < kTooMany; ++i) out[i] = &hits[i];
+  EXPECT_THROW(intersector.intersect_packet(rays, kTooMany, out), std::invalid_argument);
   EXPECT_THROW(intersector.intersect_packet(rays, 0, out), std::invalid_argument);
 }
 
