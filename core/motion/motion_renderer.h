@@ -39,8 +39,9 @@ struct MotionRenderSettings {
 
 class MotionRenderer {
  public:
-  // Tiles are rendered in blocks of kBlockWidth x kBlockHeight pixels, whose rays (one per
-  // pixel) go through the TAOs as one ray packet.
+  // Tiles are rendered in blocks of kBlockWidth x kBlockHeight pixels, whose rays go through
+  // the TAOs in packets of neighbouring rays: one ray per pixel of the block, or the sub-pixel
+  // rays of a few of its pixels.
   static constexpr int kBlockWidth = 4, kBlockHeight = 2;
   static_assert(kBlockWidth * kBlockHeight == TaoIntersector::kPacketRays);
 
@@ -69,9 +70,8 @@ class MotionRenderer {
   // fragment, front to back). prepare() must have run. Thread-safe.
   std::vector<CoverageFragment> coverage_fragments(const Vec2& pixel) const;
   // The same for `count` (1 to TaoIntersector::kPacketRays) pixel coordinates at once, into
-  // *out[i] for pixels[i]: their
-  // rays go through the TAOs as one ray packet, faster for neighbouring rays. Throws
-  // std::invalid_argument for another count.
+  // *out[i] for pixels[i]: their rays go through the TAOs as one ray packet, faster for
+  // neighbouring rays. Throws std::invalid_argument for another count.
   void coverage_fragments(const Vec2* pixels, int count,
                           std::vector<CoverageFragment>* const* out) const;
 

@@ -42,7 +42,7 @@ struct TaoRay {
 
 class TaoIntersector {
  public:
-  static constexpr int kPacketRays = 8;
+  static constexpr int kPacketRays = 8;  // rays of one Embree packet (rtcIntersect8)
 
   // Builds the Embree scene for `tao`, which must outlive the intersector. Throws
   // std::runtime_error when Embree fails.
