@@ -44,15 +44,16 @@ struct RayWorkspace {
   size_t fragment_count = 0;
   std::vector<CoverageFragment> emitted;
 };
+}  // namespace
 
 // What the effects need at one pixel (pixel_needs): the times [begin, end] that they read,
 // per object the sample intervals covering them, and per effect (flat) whether it can emit.
-struct PixelNeeds {
+struct MotionPixelNeeds {
   double begin = 0.0, end = -1.0;
   std::vector<std::pair<int, int>> intervals;
   std::vector<uint8_t> active;
+  bool any() const { return end >= begin; }  // some effect can emit here
 };
-}  // namespace
 
 MotionRenderer::MotionRenderer(const Camera& camera, std::vector<MotionObject> objects,
                                const MotionRenderSettings& settings, PixelRect window)
@@ -486,7 +487,7 @@ namespace {
 // object is traced over the union of the active effects' times.
 void pixel_needs(const std::vector<MotionObject>& objects,
                  const std::vector<std::vector<uint8_t>>& effect_masks, const PixelRect& window,
-                 int x, int y, PixelNeeds& needs) {
+                 int x, int y, MotionPixelNeeds& needs) {
   const bool inside = x >= window.x0 && x < window.x1() && y >= window.y0 && y < window.y1();
   const size_t pixel = inside ? size_t(y - window.y0) * size_t(window.width) + size_t(x - window.x0) : 0;
   needs.active.clear();
@@ -538,88 +539,83 @@ void run_effects(const std::vector<MotionObject>& objects, FragmentSpan fragment
 }  // namespace
 
 std::vector<CoverageFragment> MotionRenderer::coverage_fragments(const Vec2& pixel) const {
+  if (intersectors_.size() != objects_.size())
+    throw std::logic_error("MotionRenderer::prepare() must run first");
+  MotionPixelNeeds needs;
+  pixel_needs(objects_, effect_masks_, grid_.window(), int(std::floor(pixel.x)),
+              int(std::floor(pixel.y)), needs);
+  const MotionPixelNeeds* const needs_of_ray = &needs;
   std::vector<CoverageFragment> emitted;
   std::vector<CoverageFragment>* const out = &emitted;
-  coverage_fragments(&pixel, 1, &out);
+  packet_fragments(&pixel, &needs_of_ray, 1, &out);
   return emitted;
 }
 
 namespace {
-// The per-thread buffers of one packet of rays: each ray's pixel needs and hits.
+// The per-thread buffers of one packet of rays: each ray's hits (per object), and one ray's.
 struct PacketWorkspace {
-  PixelNeeds needs[TaoIntersector::kPacketRays];
-  std::vector<std::vector<TaoHit>> hits[TaoIntersector::kPacketRays];  // per object
+  std::vector<std::vector<TaoHit>> hits[TaoIntersector::kPacketRays];
   RayWorkspace ray;
 };
 }  // namespace
 
-void MotionRenderer::coverage_fragments(const Vec2* pixels, int count,
-                                        std::vector<CoverageFragment>* const* out) const {
-  if (intersectors_.size() != objects_.size())
-    throw std::logic_error("MotionRenderer::prepare() must run first");
-  if (count < 1 || count > TaoIntersector::kPacketRays)
-    throw std::invalid_argument("coverage_fragments: 1 to " +
-                                std::to_string(TaoIntersector::kPacketRays) +
-                                " pixels at once, not " + std::to_string(count));
+void MotionRenderer::packet_fragments(const Vec2* pixels, const MotionPixelNeeds* const* needs,
+                                      int count, std::vector<CoverageFragment>* const* out) const {
   thread_local PacketWorkspace b;
   const std::vector<std::pair<int, int>>* intervals[TaoIntersector::kPacketRays];
   std::vector<std::vector<TaoHit>>* hits[TaoIntersector::kPacketRays];
   for (int i = 0; i < count; ++i) {
-    pixel_needs(objects_, effect_masks_, grid_.window(), int(std::floor(pixels[i].x)),
-                int(std::floor(pixels[i].y)), b.needs[i]);
-    intervals[i] = &b.needs[i].intervals;
+    intervals[i] = &needs[i]->intervals;
     hits[i] = &b.hits[i];
   }
   trace_objects(camera_, intersectors_, pixels, intervals, count, hits);
   for (int i = 0; i < count; ++i) {
-    const PixelNeeds& needs = b.needs[i];
+    const MotionPixelNeeds& n = *needs[i];
     RayWorkspace& w = b.ray;
     Vec3 direction;
     collect_fragments(camera_, objects_, time_step_,
-                      {needs.begin, needs.end, include_occluded_, needs.active.data(),
-                       &effect_triangles_, &effect_ranges_, &object_fields_},
+                      {n.begin, n.end, include_occluded_, n.active.data(), &effect_triangles_,
+                       &effect_ranges_, &object_fields_},
                       pixels[i], b.hits[i], w, direction);
     out[i]->clear();
     run_effects(objects_, FragmentSpan(w.fragments.data(), w.fragments.data() + w.fragment_count),
-                direction, *out[i], needs.active.data());
+                direction, *out[i], n.active.data());
   }
 }
 
-CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
-  if (intersectors_.size() != objects_.size())
-    throw std::logic_error("MotionRenderer::prepare() must run first");
-  CoveragePixel p;
-  render_block(x, y, x + 1, y + 1, &p);
-  return p;
-}
-
 namespace {
-// The per-thread buffers of a block of pixels: its rays' sample positions, their pixels and
-// their coverage fragments.
+// The per-thread buffers of a block of pixels: each pixel's needs, the rays' sample positions
+// and pixels, and a packet's coverage fragments.
 struct BlockWorkspace {
-  PixelNeeds needs;
+  MotionPixelNeeds needs[MotionRenderer::kBlockWidth * MotionRenderer::kBlockHeight];
   std::vector<Vec2> positions;
   std::vector<int> pixel_of_ray;
   std::vector<CoverageFragment> emitted[TaoIntersector::kPacketRays];
 };
 }  // namespace
 
-void MotionRenderer::render_block(int x0, int y0, int x1, int y1, CoveragePixel* out) const {
+void MotionRenderer::trace_block(
+    int x0, int y0, int x1, int y1, int rays_per_side,
+    const std::function<void(int, std::vector<CoverageFragment>&)>& emit) const {
+  if (intersectors_.size() != objects_.size())
+    throw std::logic_error("MotionRenderer::prepare() must run first");
   thread_local BlockWorkspace b;
-  const int n = rays_per_side_;
+  const int n = rays_per_side;
   const int width = x1 - x0, pixels = width * (y1 - y0);
-  Vec4 sum[kBlockWidth * kBlockHeight];
-  double depth[kBlockWidth * kBlockHeight];
   // Every pixel's rays, pixel by pixel (so that packets hold neighbouring rays: the block's
-  // pixels, or one pixel's sub-pixel rays), each pixel's in row order.
+  // pixels, or a few pixels' sub-pixel rays), each pixel's in row order.
   b.positions.clear();
   b.pixel_of_ray.clear();
   for (int p = 0; p < pixels; ++p) {
     const int x = x0 + p % width, y = y0 + p / width;
-    sum[p] = Vec4(0.0);
-    depth[p] = kEmptyDepth;
-    pixel_needs(objects_, effect_masks_, grid_.window(), x, y, b.needs);
-    if (!(b.needs.end >= b.needs.begin)) continue;  // no effect can emit here
+    pixel_needs(objects_, effect_masks_, grid_.window(), x, y, b.needs[p]);
+    if (!b.needs[p].any()) {  // no effect can emit here: no fragments, nothing to trace
+      for (int k = 0; k < n * n; ++k) {
+        b.emitted[0].clear();
+        emit(p, b.emitted[0]);
+      }
+      continue;
+    }
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         b.positions.emplace_back(x + (i + 0.5) / n, y + (j + 0.5) / n);
@@ -629,16 +625,35 @@ void MotionRenderer::render_block(int x0, int y0, int x1, int y1, CoveragePixel*
   const int ray_count = int(b.positions.size());
   for (int first = 0; first < ray_count; first += TaoIntersector::kPacketRays) {
     const int count = std::min(TaoIntersector::kPacketRays, ray_count - first);
+    const MotionPixelNeeds* needs[TaoIntersector::kPacketRays];
     std::vector<CoverageFragment>* emitted[TaoIntersector::kPacketRays];
-    for (int i = 0; i < count; ++i) emitted[i] = &b.emitted[i];
-    coverage_fragments(&b.positions[size_t(first)], count, emitted);
     for (int i = 0; i < count; ++i) {
-      const int p = b.pixel_of_ray[size_t(first + i)];
-      const CoveragePixel c = composite_coverage(b.emitted[i], kEmptyDepth);
-      sum[p] += Vec4(c.rgba);
-      depth[p] = std::min(depth[p], c.depth);
+      needs[i] = &b.needs[b.pixel_of_ray[size_t(first + i)]];
+      emitted[i] = &b.emitted[i];
     }
+    packet_fragments(&b.positions[size_t(first)], needs, count, emitted);
+    for (int i = 0; i < count; ++i) emit(b.pixel_of_ray[size_t(first + i)], b.emitted[i]);
   }
+}
+
+CoveragePixel MotionRenderer::render_pixel(int x, int y) const {
+  CoveragePixel p;
+  render_block(x, y, x + 1, y + 1, &p);
+  return p;
+}
+
+void MotionRenderer::render_block(int x0, int y0, int x1, int y1, CoveragePixel* out) const {
+  const int pixels = (x1 - x0) * (y1 - y0);
+  Vec4 sum[kBlockWidth * kBlockHeight];
+  double depth[kBlockWidth * kBlockHeight];
+  std::fill(sum, sum + pixels, Vec4(0.0));
+  std::fill(depth, depth + pixels, kEmptyDepth);
+  trace_block(x0, y0, x1, y1, rays_per_side_, [&](int p, std::vector<CoverageFragment>& emitted) {
+    const CoveragePixel c = composite_coverage(emitted, kEmptyDepth);
+    sum[p] += Vec4(c.rgba);
+    depth[p] = std::min(depth[p], c.depth);
+  });
+  const int n = rays_per_side_;
   for (int p = 0; p < pixels; ++p) {
     const Vec4f rgba(sum[p] / double(n * n));
     // The background shows through what the effects leave uncovered.

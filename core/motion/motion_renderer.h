@@ -37,6 +37,8 @@ struct MotionRenderSettings {
   Vec4f background{0.0f};  // premultiplied RGBA under the effects
 };
 
+struct MotionPixelNeeds;  // what the effects need at one pixel (motion_renderer.cpp)
+
 class MotionRenderer {
  public:
   // Tiles are rendered in blocks of kBlockWidth x kBlockHeight pixels, whose rays go through
@@ -69,11 +71,14 @@ class MotionRenderer {
   // coordinate `pixel`, before compositing (for a renderer that merges them with other kinds of
   // fragment, front to back). prepare() must have run. Thread-safe.
   std::vector<CoverageFragment> coverage_fragments(const Vec2& pixel) const;
-  // The same for `count` (1 to TaoIntersector::kPacketRays) pixel coordinates at once, into
-  // *out[i] for pixels[i]: their rays go through the TAOs as one ray packet, faster for
-  // neighbouring rays. Throws std::invalid_argument for another count.
-  void coverage_fragments(const Vec2* pixels, int count,
-                          std::vector<CoverageFragment>* const* out) const;
+  // The coverage fragments of every ray of the pixels [x0, x1) x [y0, y1) of the full frame
+  // (at most a block), rays_per_side^2 stratified sub-pixel rays each as render() casts them,
+  // traced in packets of neighbouring rays: emit(p, fragments) for each ray, p the pixel's
+  // index in the block (row by row), each pixel's rays in row order (empty fragments where no
+  // effect can emit). For renderers that merge them with other fragments. prepare() must have
+  // run. Thread-safe.
+  void trace_block(int x0, int y0, int x1, int y1, int rays_per_side,
+                   const std::function<void(int, std::vector<CoverageFragment>&)>& emit) const;
 
   const ImageRGBA& combined() const { return color_; }  // window-sized, premultiplied
   const ImageFloat& depth() const { return depth_; }    // window-sized, 1e10 where empty
@@ -92,8 +97,12 @@ class MotionRenderer {
  private:
   void render_tile(int index);
   // Renders the pixels [x0, x1) x [y0, y1) of the full frame (at most a block) into out (row
-  // by row): their rays go through the TAOs in packets.
+  // by row): trace_block, composited.
   void render_block(int x0, int y0, int x1, int y1, CoveragePixel* out) const;
+  // The coverage fragments of the rays through `count` (1 to kPacketRays) full-frame pixel
+  // coordinates, ray i for a pixel with the needs *needs[i], traced as one packet: *out[i].
+  void packet_fragments(const Vec2* pixels, const MotionPixelNeeds* const* needs, int count,
+                        std::vector<CoverageFragment>* const* out) const;
 
   Camera camera_;
   std::vector<MotionObject> objects_;

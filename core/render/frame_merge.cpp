@@ -119,16 +119,9 @@ void MergedFrameRenderer::render_tile(int index) {
   const PixelRect& w = grid_.window();
   const bool painted = strokes_.width() > 0;
   const int n = rays_per_side_;
-  constexpr int kPacket = TaoIntersector::kPacketRays;
-  std::vector<Vec2> positions;   // a block's sub-pixel rays, pixel by pixel
-  std::vector<int> pixel_of_ray;  // their pixels in the block
-  std::vector<CoverageFragment> fragments[kPacket];
-  std::vector<CoverageFragment>* packet_fragments[kPacket];
-  for (int i = 0; i < kPacket; ++i) packet_fragments[i] = &fragments[i];
-  // Blocks of pixels (MotionRenderer's), whose rays go through the motion renderer in packets of
-  // neighbouring rays (the block's pixels, or one pixel's sub-pixel rays).
   constexpr int kBlockWidth = MotionRenderer::kBlockWidth;
   constexpr int kBlockHeight = MotionRenderer::kBlockHeight;
+  // The motion renderer's blocks, whose rays it traces in packets of neighbouring rays.
   for (int y0 = tile.y0; y0 < tile.y1(); y0 += kBlockHeight)
     for (int x0 = tile.x0; x0 < tile.x1(); x0 += kBlockWidth) {
       const int x1 = std::min(x0 + kBlockWidth, tile.x1());
@@ -136,36 +129,20 @@ void MergedFrameRenderer::render_tile(int index) {
       const int block_width = x1 - x0, pixels = block_width * (y1 - y0);
       Vec4 sum[kBlockWidth * kBlockHeight];
       double depth[kBlockWidth * kBlockHeight];
-      positions.clear();
-      pixel_of_ray.clear();
-      for (int p = 0; p < pixels; ++p) {
-        const int x = x0 + p % block_width, y = y0 + p / block_width;
-        sum[p] = Vec4(0.0);
-        depth[p] = kEmptyDepth;
-        for (int j = 0; j < n; ++j)
-          for (int i = 0; i < n; ++i) {
-            positions.emplace_back(x + (i + 0.5) / n, y + (j + 0.5) / n);
-            pixel_of_ray.push_back(p);
-          }
-      }
-      for (size_t first = 0; first < positions.size(); first += kPacket) {
-        const int count = int(std::min<size_t>(kPacket, positions.size() - first));
-        motion_.coverage_fragments(&positions[first], count, packet_fragments);
-        for (int i = 0; i < count; ++i) {
-          const int p = pixel_of_ray[first + size_t(i)];
-          const int wx = x0 + p % block_width - w.x0, wy = y0 + p / block_width - w.y0;
-          if (!added_.empty()) {
-            const auto& added = added_[size_t(wy) * size_t(w.width) + size_t(wx)];
-            fragments[i].insert(fragments[i].end(), added.begin(), added.end());
-          }
-          const DeepSample* samples = painted ? strokes_.samples(wx, wy) : nullptr;
-          const size_t sample_count = painted ? strokes_.sample_count(wx, wy) : 0;
-          const CoveragePixel c =
-              merge_pixel_fragments(samples, sample_count, fragments[i], kEmptyDepth);
-          sum[p] += Vec4(c.rgba);
-          depth[p] = std::min(depth[p], c.depth);
+      std::fill(sum, sum + pixels, Vec4(0.0));
+      std::fill(depth, depth + pixels, kEmptyDepth);
+      motion_.trace_block(x0, y0, x1, y1, n, [&](int p, std::vector<CoverageFragment>& fragments) {
+        const int wx = x0 + p % block_width - w.x0, wy = y0 + p / block_width - w.y0;
+        if (!added_.empty()) {
+          const auto& added = added_[size_t(wy) * size_t(w.width) + size_t(wx)];
+          fragments.insert(fragments.end(), added.begin(), added.end());
         }
-      }
+        const DeepSample* samples = painted ? strokes_.samples(wx, wy) : nullptr;
+        const size_t sample_count = painted ? strokes_.sample_count(wx, wy) : 0;
+        const CoveragePixel c = merge_pixel_fragments(samples, sample_count, fragments, kEmptyDepth);
+        sum[p] += Vec4(c.rgba);
+        depth[p] = std::min(depth[p], c.depth);
+      });
       for (int p = 0; p < pixels; ++p) {
         const int wx = x0 + p % block_width - w.x0, wy = y0 + p / block_width - w.y0;
         const Vec4f rgba(sum[p] / double(n * n));
