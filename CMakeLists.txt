@@ -19,12 +19,19 @@ endif()
 option(IMPASTO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(IMPASTO_PYTHON "Build the pybind11 module and the add-on" ON)
 option(IMPASTO_BENCH "Build the benchmarks" ON)
+# The CPU the motion renderer is built for (GCC's -march, core/CMakeLists.txt): "native" is the
+# building machine, whose SIMD width its 8-lane patch test needs to be fast (one AVX-512
+# register); name a common subset (e.g. x86-64-v3) when one build serves several machines.
+set(IMPASTO_CPU "native" CACHE STRING "GCC -march value for the motion renderer's code")
 
 if(IMPASTO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No fused multiply-adds the source does not ask for: a * b - c * d stays exactly zero when the
+# products are equal, which geometric tests rely on, whatever the CPU.
+add_compile_options(-ffp-contract=off)
 
 find_package(TBB REQUIRED)
 # Debian's OpenImageIOConfig.cmake names /usr/include/opencv4 (from libopencv-dev, which

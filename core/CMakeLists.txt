@@ -48,3 +48,16 @@ target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc
                                    PRIVATE impasto_oiio embree)
 target_compile_options(impasto_core PRIVATE $<$<CONFIG:Release>:-O3>)
+# No core code reads errno after a math call: without it, sqrt and friends can run in SIMD.
+target_compile_options(impasto_core PRIVATE -fno-math-errno)
+# The motion renderer, the hot loop of stylized motion frames, for the CPU of IMPASTO_CPU (the
+# rest of the core does not gain from it, and Eigen's AVX-512 code makes GCC 12 warn).
+set_source_files_properties(
+  motion/time_aggregate_object.cpp motion/adaptive_sampling.cpp motion/tao_intersector.cpp
+  motion/traces.cpp motion/motion_shading.cpp motion/motion_effects.cpp
+  motion/coverage_composite.cpp motion/motion_renderer.cpp render/frame_merge.cpp
+  PROPERTIES COMPILE_OPTIONS -march=${IMPASTO_CPU})
+# The patch test's SIMD lanes (GCC vector extensions) may be wider than the CPU's registers:
+# GCC warns that they would be passed differently then, but they never cross a function call.
+set_source_files_properties(motion/bilinear_patch.cpp PROPERTIES COMPILE_OPTIONS
+                            "-march=${IMPASTO_CPU};-Wno-psabi")

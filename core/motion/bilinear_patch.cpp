@@ -2,13 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <utility>
 
 namespace impasto {
-
-namespace {
-double cross2(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
-}  // namespace
 
 PatchRay::PatchRay(const Vec3& o, const Vec3& d)
     : origin(o), direction(d), length2(glm::dot(d, d)), u1(0.0), u2(0.0) {
@@ -27,72 +25,142 @@ int intersect_bilinear_patch(const BilinearPatch& patch, const Vec3& origin,
   return intersect_bilinear_patch(patch, PatchRay(origin, direction), t_min, t_max, hits);
 }
 
+void PatchRayLanes::set(int lane, const PatchRay& ray, double t_min_, double t_max_) {
+  ox[lane] = ray.origin.x, oy[lane] = ray.origin.y, oz[lane] = ray.origin.z;
+  dx[lane] = ray.direction.x, dy[lane] = ray.direction.y, dz[lane] = ray.direction.z;
+  u1x[lane] = ray.u1.x, u1y[lane] = ray.u1.y, u1z[lane] = ray.u1.z;
+  u2x[lane] = ray.u2.x, u2y[lane] = ray.u2.y, u2z[lane] = ray.u2.z;
+  length2[lane] = ray.length2, t_min[lane] = t_min_, t_max[lane] = t_max_;
+}
+
 int intersect_bilinear_patch(const BilinearPatch& patch, const PatchRay& ray, double t_min,
                              double t_max, PatchHit hits[2]) {
-  // Project onto the plane orthogonal to the ray through its origin: the ray becomes the
+  PatchRayLanes rays;
+  for (int lane = 0; lane < kPatchLanes; ++lane) rays.set(lane, ray, t_min, t_max);
+  PatchLaneHits found;
+  if (!intersect_bilinear_patch_lanes(patch, rays, found)) return 0;
+  for (int k = 0; k < found.count[0]; ++k)
+    hits[k] = {found.distance[k][0], found.r[k][0], found.s[k][0]};
+  return found.count[0];
+}
+
+namespace {
+// kPatchLanes doubles as one SIMD value (GCC vector extensions: arithmetic and comparisons act
+// lane by lane, each exactly as on a scalar), and a mask of lanes (-1 = set, 0 = clear), as
+// comparisons give it.
+using Lanes = double __attribute__((vector_size(kPatchLanes * sizeof(double))));
+using LaneMask = int64_t __attribute__((vector_size(kPatchLanes * sizeof(int64_t))));
+constexpr int64_t kSignBit = int64_t(1) << 63;
+
+[[gnu::always_inline]] inline Lanes load(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline bool none(LaneMask m) {
+  int64_t any = 0;
+  for (int l = 0; l < kPatchLanes; ++l) any |= m[l];
+  return any == 0;
+}
+// std::abs, std::copysign, std::max, std::clamp and std::sqrt lane by lane.
+[[gnu::always_inline]] inline Lanes abs(Lanes x) { return Lanes(LaneMask(x) & ~kSignBit); }
+[[gnu::always_inline]] inline Lanes copysign(Lanes x, Lanes sign) {
+  return Lanes((LaneMask(x) & ~kSignBit) | (LaneMask(sign) & kSignBit));
+}
+[[gnu::always_inline]] inline Lanes max(Lanes a, Lanes b) { return a < b ? b : a; }
+[[gnu::always_inline]] inline Lanes clamp01(Lanes x) { return x < 0.0 ? 0.0 : (1.0 < x ? 1.0 : x); }
+[[gnu::always_inline]] inline Lanes sqrt(Lanes x) {
+  for (int l = 0; l < kPatchLanes; ++l) x[l] = std::sqrt(x[l]);
+  return x;
+}
+}  // namespace
+
+bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLanes& ray,
+                                    PatchLaneHits& hits) {
+  const Lanes ox = load(ray.ox), oy = load(ray.oy), oz = load(ray.oz);
+  // Project onto the plane orthogonal to each ray through its origin: the ray becomes the
   // point 0, and the patch a 2-D bilinear map q(r, s) = A + r B + s C + r s D that must vanish.
-  if (!(ray.length2 > 0.0)) return 0;
-  const Vec3& origin = ray.origin;
-  const Vec3& direction = ray.direction;
-  const double length2 = ray.length2;
-  const auto project = [&](const Vec3& p) {
-    const Vec3 d = p - origin;
-    return Vec2(glm::dot(d, ray.u1), glm::dot(d, ray.u2));
-  };
-  const Vec2 q00 = project(patch.p00), q01 = project(patch.p01), q10 = project(patch.p10),
-             q11 = project(patch.p11);
+  // Corners in the order p00, p01, p10, p11.
+  Lanes qx[4], qy[4];
+  {
+    const Lanes u1x = load(ray.u1x), u1y = load(ray.u1y), u1z = load(ray.u1z);
+    const Lanes u2x = load(ray.u2x), u2y = load(ray.u2y), u2z = load(ray.u2z);
+    const Vec3* const corners[4] = {&patch.p00, &patch.p01, &patch.p10, &patch.p11};
+    for (int k = 0; k < 4; ++k) {
+      const Lanes ex = corners[k]->x - ox, ey = corners[k]->y - oy, ez = corners[k]->z - oz;
+      qx[k] = ex * u1x + ey * u1y + ez * u1z;
+      qy[k] = ex * u2x + ey * u2y + ez * u2z;
+    }
+  }
   // The patch lies in the convex hull of its corners: no hit if 0 is outside their box, or
   // outside their box in the frame turned by 45 degrees (x + y, x - y), which is tighter for
   // the thin diagonal patches of edges moving across their own direction.
-  const auto all_on_one_side = [](double a, double b, double c, double d) {
-    return (a > 0 && b > 0 && c > 0 && d > 0) || (a < 0 && b < 0 && c < 0 && d < 0);
+  const auto one_side = [](const Lanes v[4]) {
+    return ((v[0] > 0.0) & (v[1] > 0.0) & (v[2] > 0.0) & (v[3] > 0.0)) |
+           ((v[0] < 0.0) & (v[1] < 0.0) & (v[2] < 0.0) & (v[3] < 0.0));
   };
-  if (all_on_one_side(q00.x, q01.x, q10.x, q11.x) || all_on_one_side(q00.y, q01.y, q10.y, q11.y) ||
-      all_on_one_side(q00.x + q00.y, q01.x + q01.y, q10.x + q10.y, q11.x + q11.y) ||
-      all_on_one_side(q00.x - q00.y, q01.x - q01.y, q10.x - q10.y, q11.x - q11.y))
-    return 0;
-  const Vec2 A = q00, B = q10 - q00, C = q01 - q00, D = q11 - q10 - q01 + q00;
+  const Lanes sum[4] = {qx[0] + qy[0], qx[1] + qy[1], qx[2] + qy[2], qx[3] + qy[3]};
+  const Lanes difference[4] = {qx[0] - qy[0], qx[1] - qy[1], qx[2] - qy[2], qx[3] - qy[3]};
+  const LaneMask alive = ~(one_side(qx) | one_side(qy) | one_side(sum) | one_side(difference)) &
+                         (load(ray.length2) > 0.0);  // a zero direction hits nothing
+  if (none(alive)) return false;
+  const Lanes Ax = qx[0], Ay = qy[0];
+  const Lanes Bx = qx[2] - qx[0], By = qy[2] - qy[0];
+  const Lanes Cx = qx[1] - qx[0], Cy = qy[1] - qy[0];
+  const Lanes Dx = qx[3] - qx[2] - qx[1] + qx[0], Dy = qy[3] - qy[2] - qy[1] + qy[0];
   // For fixed s the map is affine in r: (A + s C) + r (B + s D) = 0 has a solution iff the two
   // vectors are parallel: (A + s C) x (B + s D) = 0, a quadratic a s^2 + b s + c = 0.
-  const double a = cross2(C, D), b = cross2(A, D) + cross2(C, B), c = cross2(A, B);
+  const Lanes a = Cx * Dy - Cy * Dx;
+  const Lanes b = (Ax * Dy - Ay * Dx) + (Cx * By - Cy * Bx);
+  const Lanes c = Ax * By - Ay * Bx;
   // 1e-15 times the squared size of the projected patch (no square roots needed).
-  const double tiny =
-      1e-15 * std::max({glm::dot(A, A), glm::dot(B, B), glm::dot(C, C), glm::dot(D, D)});
-  double roots[2];
-  int root_count = 0;
-  if (std::abs(a) <= tiny) {
-    if (std::abs(b) <= tiny) return 0;  // degenerate (no area seen from the ray)
-    roots[root_count++] = -c / b;
-  } else {
-    const double discriminant = b * b - 4 * a * c;
-    if (discriminant < 0) return 0;
-    // The numerically stable pair of roots.
-    const double q = -0.5 * (b + std::copysign(std::sqrt(discriminant), b));
-    roots[root_count++] = q / a;
-    if (q != 0.0) roots[root_count++] = c / q;
-  }
-  int count = 0;
-  for (int k = 0; k < root_count; ++k) {
-    const double s = roots[k];
+  const Lanes tiny = 1e-15 * max(max(Ax * Ax + Ay * Ay, Bx * Bx + By * By),
+                                 max(Cx * Cx + Cy * Cy, Dx * Dx + Dy * Dy));
+  // A linear equation when a vanishes (no root when b does too: no area seen from the ray);
+  // else the numerically stable pair of roots, real when the discriminant is not negative.
+  const LaneMask linear = abs(a) <= tiny;
+  const Lanes discriminant = b * b - 4 * a * c;
+  const Lanes q = -0.5 * (b + copysign(sqrt(max(discriminant, Lanes{} + 0.0)), b));
+  const Lanes roots[2] = {linear ? -c / b : q / a, c / q};
+  const LaneMask real[2] = {linear ? ~(abs(b) <= tiny) : ~(discriminant < 0.0),
+                            ~linear & ~(discriminant < 0.0) & (q != 0.0)};
+  const Lanes dx = load(ray.dx), dy = load(ray.dy), dz = load(ray.dz);
+  const Lanes t_min = load(ray.t_min), t_max = load(ray.t_max), length2 = load(ray.length2);
+  Lanes distance[2], r_of[2], s_of[2];
+  LaneMask valid[2];
+  for (int k = 0; k < 2; ++k) {
+    const Lanes s = roots[k];
     const double eps = 1e-12;
-    if (!(s >= -eps && s <= 1 + eps)) continue;
-    const Vec2 base = A + s * C, slope = B + s * D;
+    const Lanes base_x = Ax + s * Cx, base_y = Ay + s * Cy;
+    const Lanes slope_x = Bx + s * Dx, slope_y = By + s * Dy;
     // r from the better-conditioned component of base + r slope = 0.
-    double r;
-    if (std::abs(slope.x) >= std::abs(slope.y)) {
-      if (slope.x == 0.0) continue;
-      r = -base.x / slope.x;
-    } else {
-      r = -base.y / slope.y;
-    }
-    if (!(r >= -eps && r <= 1 + eps)) continue;
-    const double rc = std::clamp(r, 0.0, 1.0), sc = std::clamp(s, 0.0, 1.0);
-    const double distance = glm::dot(patch.at(rc, sc) - origin, direction) / length2;
-    if (!(distance > t_min && distance < t_max)) continue;
-    hits[count++] = {distance, rc, sc};
+    const LaneMask use_x = abs(slope_x) >= abs(slope_y);
+    const Lanes numerator = use_x ? base_x : base_y, denominator = use_x ? slope_x : slope_y;
+    const Lanes r = -numerator / denominator;
+    const Lanes rc = clamp01(r), sc = clamp01(s);
+    // The patch point P(rc, sc) (BilinearPatch::at), and its ray parameter.
+    const Lanes w00 = (1 - rc) * (1 - sc), w01 = (1 - rc) * sc, w10 = rc * (1 - sc), w11 = rc * sc;
+    const Lanes px = w00 * patch.p00.x + w01 * patch.p01.x + w10 * patch.p10.x + w11 * patch.p11.x;
+    const Lanes py = w00 * patch.p00.y + w01 * patch.p01.y + w10 * patch.p10.y + w11 * patch.p11.y;
+    const Lanes pz = w00 * patch.p00.z + w01 * patch.p01.z + w10 * patch.p10.z + w11 * patch.p11.z;
+    distance[k] = ((px - ox) * dx + (py - oy) * dy + (pz - oz) * dz) / length2;
+    r_of[k] = rc, s_of[k] = sc;
+    valid[k] = alive & real[k] & (s >= -eps) & (s <= 1 + eps) & (denominator != 0.0) &
+               (r >= -eps) & (r <= 1 + eps) & (distance[k] > t_min) & (distance[k] < t_max);
   }
-  if (count == 2 && hits[1].distance < hits[0].distance) std::swap(hits[0], hits[1]);
-  return count;
+  if (none(valid[0] | valid[1])) return false;
+  // The valid roots, nearest first.
+  const LaneMask swap = valid[0] & valid[1] & (distance[1] < distance[0]);
+  const LaneMask second_first = ~valid[0] | swap;
+  store(hits.distance[0], second_first ? distance[1] : distance[0]);
+  store(hits.r[0], second_first ? r_of[1] : r_of[0]);
+  store(hits.s[0], second_first ? s_of[1] : s_of[0]);
+  store(hits.distance[1], swap ? distance[0] : distance[1]);
+  store(hits.r[1], swap ? r_of[0] : r_of[1]);
+  store(hits.s[1], swap ? s_of[0] : s_of[1]);
+  for (int l = 0; l < kPatchLanes; ++l) hits.count[l] = int(valid[0][l] != 0) + int(valid[1][l] != 0);
+  return true;
 }
 
 }  // namespace impasto

@@ -39,4 +39,28 @@ int intersect_bilinear_patch(const BilinearPatch& patch, const Vec3& origin,
 int intersect_bilinear_patch(const BilinearPatch& patch, const PatchRay& ray, double t_min,
                              double t_max, PatchHit hits[2]);
 
+// Up to kPatchLanes rays (those of a ray packet) tested against one patch at once, stored lane
+// by lane (a structure of arrays) so that the test runs on all of them in SIMD.
+constexpr int kPatchLanes = 8;
+struct PatchRayLanes {
+  alignas(64) double ox[kPatchLanes], oy[kPatchLanes], oz[kPatchLanes];
+  alignas(64) double dx[kPatchLanes], dy[kPatchLanes], dz[kPatchLanes];
+  alignas(64) double u1x[kPatchLanes], u1y[kPatchLanes], u1z[kPatchLanes];
+  alignas(64) double u2x[kPatchLanes], u2y[kPatchLanes], u2z[kPatchLanes];
+  alignas(64) double length2[kPatchLanes], t_min[kPatchLanes], t_max[kPatchLanes];
+  void set(int lane, const PatchRay& ray, double t_min, double t_max);
+};
+
+// The hits of each lane: count[lane] of them (0 to 2), in order of distance.
+struct PatchLaneHits {
+  alignas(64) double distance[2][kPatchLanes], r[2][kPatchLanes], s[2][kPatchLanes];
+  int count[kPatchLanes];
+};
+
+// intersect_bilinear_patch for every lane of `rays` (all kPatchLanes must be set), bit for bit
+// the same hits as one ray at a time. Returns whether any lane has a hit; `hits` holds
+// nothing of use otherwise.
+bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLanes& rays,
+                                    PatchLaneHits& hits);
+
 }  // namespace impasto

@@ -465,18 +465,35 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
 }  // namespace
 
 std::vector<TraceFragment> MotionRenderer::trace_fragments(const Vec2& pixel) const {
+  std::vector<TraceFragment> fragments;
+  std::vector<TraceFragment>* const out = &fragments;
+  trace_fragments(&pixel, 1, &out);
+  return fragments;
+}
+
+void MotionRenderer::trace_fragments(const Vec2* pixels, int count,
+                                     std::vector<TraceFragment>* const* out) const {
   if (intersectors_.size() != objects_.size())
     throw std::logic_error("MotionRenderer::prepare() must run first");
+  if (count < 1 || count > TaoIntersector::kPacketRays)
+    throw std::invalid_argument("trace_fragments: 1 to " +
+                                std::to_string(TaoIntersector::kPacketRays) + " pixels, not " +
+                                std::to_string(count));
   RayWorkspace w;
-  std::vector<std::vector<TaoHit>> hits;
-  std::vector<std::vector<TaoHit>>* const out = &hits;
-  const std::vector<std::pair<int, int>>* const intervals = &needed_intervals_;
-  trace_objects(camera_, intersectors_, &pixel, &intervals, 1, &out);
-  Vec3 direction;
-  collect_fragments(camera_, objects_, time_step_, {needed_begin_, needed_end_, include_occluded_},
-                    pixel, hits, w, direction);
-  w.fragments.resize(w.fragment_count);
-  return w.fragments;
+  std::vector<std::vector<TaoHit>> hits[TaoIntersector::kPacketRays];
+  std::vector<std::vector<TaoHit>>* hits_of[TaoIntersector::kPacketRays] = {};
+  const std::vector<std::pair<int, int>>* intervals[TaoIntersector::kPacketRays] = {};
+  for (int i = 0; i < count; ++i) {
+    hits_of[i] = &hits[i];
+    intervals[i] = &needed_intervals_;
+  }
+  trace_objects(camera_, intersectors_, pixels, intervals, count, hits_of);
+  for (int i = 0; i < count; ++i) {
+    Vec3 direction;
+    collect_fragments(camera_, objects_, time_step_, {needed_begin_, needed_end_, include_occluded_},
+                      pixels[i], hits[i], w, direction);
+    out[i]->assign(w.fragments.begin(), w.fragments.begin() + long(w.fragment_count));
+  }
 }
 
 namespace {
@@ -562,8 +579,8 @@ struct PacketWorkspace {
 void MotionRenderer::packet_fragments(const Vec2* pixels, const MotionPixelNeeds* const* needs,
                                       int count, std::vector<CoverageFragment>* const* out) const {
   thread_local PacketWorkspace b;
-  const std::vector<std::pair<int, int>>* intervals[TaoIntersector::kPacketRays];
-  std::vector<std::vector<TaoHit>>* hits[TaoIntersector::kPacketRays];
+  const std::vector<std::pair<int, int>>* intervals[TaoIntersector::kPacketRays] = {};
+  std::vector<std::vector<TaoHit>>* hits[TaoIntersector::kPacketRays] = {};
   for (int i = 0; i < count; ++i) {
     intervals[i] = &needs[i]->intervals;
     hits[i] = &b.hits[i];

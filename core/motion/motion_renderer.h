@@ -93,6 +93,9 @@ class MotionRenderer {
   // hidden fragments have surface properties only if an effect of their object reads them.
   // For tests and tools.
   std::vector<TraceFragment> trace_fragments(const Vec2& pixel) const;
+  // The same for `count` (1 to kPacketRays) pixel coordinates traced as one packet of rays (as
+  // neighbours, they share the traversal): *out[i] gets those of pixels[i].
+  void trace_fragments(const Vec2* pixels, int count, std::vector<TraceFragment>* const* out) const;
 
  private:
   void render_tile(int index);

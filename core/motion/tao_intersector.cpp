@@ -37,7 +37,6 @@ namespace {
 // One ray of a packet as the callbacks see it.
 struct RayLane {
   const TaoRay* ray = nullptr;
-  PatchRay patch_ray{Vec3(0.0), Vec3(0.0)};
   std::vector<TaoHit>* hits = nullptr;
   // A sample's triangles are reported when it lies in [first_sample, last_sample], an
   // interval's patches when it lies in [first_sample, last_sample - 1].
@@ -50,7 +49,9 @@ struct CollectContext {
   const TimeAggregateObject* tao;
   int chunk_first_sample;  // sample of the chunk scene being traversed (its geometry ID 0)
   RayLane lanes[TaoIntersector::kPacketRays];
+  PatchRayLanes patch_rays;  // the same rays, lane by lane, for the patch test
 };
+static_assert(TaoIntersector::kPacketRays == kPatchLanes);
 
 bool count_embree_bytes(void* user, ssize_t bytes, bool /*post*/) {
   static_cast<std::atomic<long long>*>(user)->fetch_add(bytes, std::memory_order_relaxed);
@@ -134,15 +135,15 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   const int interval =
       static_cast<const PatchChunk*>(args->geometryUserPtr)->first_interval + local_interval;
   const BilinearPatch patch = edge_patch(tao, interval, edge);
+  PatchLaneHits found;
+  if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, found)) return;
   const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
   for (unsigned lane = 0; lane < args->N; ++lane) {
     const RayLane& l = c->lanes[lane];
     if (args->valid[lane] == 0 || interval < l.first_sample || interval >= l.last_sample) continue;
-    PatchHit found[2];
-    const int n = intersect_bilinear_patch(patch, l.patch_ray, l.ray->t_min, l.ray->t_max, found);
-    for (int k = 0; k < n; ++k)
-      l.hits->push_back({found[k].distance, t0 + found[k].r * (t1 - t0),  // Eq. 5.3
-                         interval, edge, true, found[k].r, found[k].s});
+    for (int k = 0; k < found.count[lane]; ++k)
+      l.hits->push_back({found.distance[k][lane], t0 + found.r[k][lane] * (t1 - t0),  // Eq. 5.3
+                         interval, edge, true, found.r[k][lane], found.s[k][lane]});
   }
 }
 
@@ -272,7 +273,7 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
   if (count < 1 || count > kPacketRays)
     throw std::invalid_argument("TaoIntersector::intersect_packet: 1 to " +
                                 std::to_string(kPacketRays) + " rays, not " + std::to_string(count));
-  CollectContext c{{}, &tao_, 0, {}};
+  CollectContext c{{}, &tao_, 0, {}, {}};
   rtcInitIntersectContext(&c.context);
   size_t first_hit[kPacketRays] = {};
   alignas(32) int valid[kPacketRays] = {};
@@ -282,13 +283,17 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     // Intervals [first, last] need the triangles of samples first ... last + 1.
     const int first_interval = std::max(ray.first_interval, 0);
     const int last_interval = std::min(ray.last_interval, tao_.sample_count() - 2);
-    c.lanes[i] = {&ray, PatchRay(ray.origin, ray.direction), hits[i], first_interval,
-                  last_interval + 1};
+    c.lanes[i] = {&ray, hits[i], first_interval, last_interval + 1};
     first_hit[i] = hits[i]->size();
     if (first_interval > last_interval) continue;
     valid[i] = -1;
     first_chunk = std::min(first_chunk, first_interval / kChunkSamples);
     last_chunk = std::max(last_chunk, (last_interval + 1) / kChunkSamples);
+  }
+  // Lanes past `count` repeat the last ray: the patch test computes every lane.
+  for (int i = 0; i < kPacketRays; ++i) {
+    const TaoRay& ray = rays[std::min(i, count - 1)];
+    c.patch_rays.set(i, PatchRay(ray.origin, ray.direction), ray.t_min, ray.t_max);
   }
   if (count == 1) {
     // One ray alone is faster through Embree's single-ray traversal.

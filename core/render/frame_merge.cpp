@@ -98,11 +98,19 @@ void MergedFrameRenderer::add_coverage_fragment(int x, int y, const CoverageFrag
 RectTraceFragments rect_trace_fragments(const MotionRenderer& motion, const PixelRect& rect) {
   const size_t pixels = size_t(std::max(rect.width, 0)) * size_t(std::max(rect.height, 0));
   std::vector<std::vector<TraceFragment>> per_pixel(pixels);
-  // One "tile" per row of the rectangle.
+  // One "tile" per row of the rectangle, traced in packets of neighbouring pixels.
   parallel_for_tiles(0, std::max(rect.height, 0), [&](int row) {
-    for (int column = 0; column < rect.width; ++column)
-      per_pixel[size_t(row) * size_t(rect.width) + size_t(column)] = motion.trace_fragments(
-          Vec2(rect.x0 + column + 0.5, rect.y0 + row + 0.5));
+    constexpr int kPacket = TaoIntersector::kPacketRays;
+    for (int first = 0; first < rect.width; first += kPacket) {
+      const int count = std::min(kPacket, rect.width - first);
+      Vec2 pixels[kPacket];
+      std::vector<TraceFragment>* out[kPacket];
+      for (int i = 0; i < count; ++i) {
+        pixels[i] = Vec2(rect.x0 + first + i + 0.5, rect.y0 + row + 0.5);
+        out[i] = &per_pixel[size_t(row) * size_t(rect.width) + size_t(first + i)];
+      }
+      motion.trace_fragments(pixels, count, out);
+    }
   });
   RectTraceFragments out;
   for (size_t p = 0; p < pixels; ++p)

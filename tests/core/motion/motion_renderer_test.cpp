@@ -626,6 +626,60 @@ TEST(MotionRenderer, PacketsOfNeighbouringPixelsGiveThePixelsOfEachAlone) {
   }
 }
 
+// The trace fragments of a packet of pixels (what Python effects read, a row of a block at a
+// time) are those of each pixel traced alone, field for field.
+TEST(MotionRenderer, TraceFragmentsOfAPacketAreThoseOfEachPixelAlone) {
+  const Camera camera = test::camera_at({0, 0, 6}, 40, 30);
+  MotionObject object;
+  object.tao = test::sample_motion(test::uv_sphere(6, 8, 0.7), uniform_sample_times(0.0, 1.0, 13),
+                                   [](const Vec3& p, double t) {
+                                     return test::rotate_z(p, 2.0 * t) + Vec3(-1.5 + 3.0 * t, 0.2, 0);
+                                   });
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.2;
+  blur.time_end = 0.8;
+  blur.weights = {1.0, 1.0};
+  object.effects = {blur};
+  MotionRenderer renderer(camera, {object}, {});
+  renderer.prepare();
+  size_t fragments = 0;
+  for (int y = 0; y < 30; y += 3)
+    for (int count = 1; count <= TaoIntersector::kPacketRays; ++count) {
+      Vec2 pixels[TaoIntersector::kPacketRays];
+      std::vector<TraceFragment> packet[TaoIntersector::kPacketRays];
+      std::vector<TraceFragment>* out[TaoIntersector::kPacketRays];
+      for (int i = 0; i < count; ++i) {
+        pixels[i] = Vec2(4.0 * count + i + 0.5, y + 0.5);
+        out[i] = &packet[i];
+      }
+      renderer.trace_fragments(pixels, count, out);
+      for (int i = 0; i < count; ++i) {
+        const std::vector<TraceFragment> alone = renderer.trace_fragments(pixels[i]);
+        ASSERT_EQ(packet[i].size(), alone.size());
+        for (size_t k = 0; k < alone.size(); ++k) {
+          const TraceFragment &a = alone[k], &b = packet[i][k];
+          for (const auto& [p, q] : {std::pair(a.left, b.left), std::pair(a.right, b.right),
+                                     std::pair(a.center, b.center)}) {
+            ASSERT_EQ(p.time, q.time);
+            ASSERT_EQ(p.depth, q.depth);
+            ASSERT_EQ(p.position, q.position);
+            ASSERT_EQ(p.normal, q.normal);
+            ASSERT_EQ(p.uv, q.uv);
+          }
+          ASSERT_EQ(a.visible, b.visible);
+          ASSERT_EQ(a.component, b.component);
+          ASSERT_EQ(a.triangle, b.triangle);
+        }
+        fragments += alone.size();
+      }
+    }
+  EXPECT_GT(fragments, 500u);
+  Vec2 nine[9];
+  std::vector<TraceFragment>* none[9] = {};
+  EXPECT_THROW(renderer.trace_fragments(nine, 9, none), std::invalid_argument);
+}
+
 TEST(MotionRenderer, ReportsProgressAndCancels) {
   const Camera camera = test::camera_at({0, 0, 5}, 64, 64);
   MotionObject square;
