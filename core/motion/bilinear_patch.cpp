@@ -45,11 +45,21 @@ int intersect_bilinear_patch(const BilinearPatch& patch, const PatchRay& ray, do
 }
 
 namespace {
-// kPatchLanes doubles as one SIMD value (GCC vector extensions: arithmetic and comparisons act
+// The doubles of one SIMD register of the CPU built for (IMPASTO_CPU): the lanes are tested in
+// groups of that many.
+#if defined(__AVX512F__)
+constexpr int kSimdDoubles = 8;
+#elif defined(__AVX__)
+constexpr int kSimdDoubles = 4;
+#else
+constexpr int kSimdDoubles = 2;
+#endif
+static_assert(kPatchLanes % kSimdDoubles == 0);
+// A group of lanes as one SIMD value (GCC vector extensions: arithmetic and comparisons act
 // lane by lane, each exactly as on a scalar), and a mask of lanes (-1 = set, 0 = clear), as
 // comparisons give it.
-using Lanes = double __attribute__((vector_size(kPatchLanes * sizeof(double))));
-using LaneMask = int64_t __attribute__((vector_size(kPatchLanes * sizeof(int64_t))));
+using Lanes = double __attribute__((vector_size(kSimdDoubles * sizeof(double))));
+using LaneMask = int64_t __attribute__((vector_size(kSimdDoubles * sizeof(int64_t))));
 constexpr int64_t kSignBit = int64_t(1) << 63;
 
 [[gnu::always_inline]] inline Lanes load(const double* p) {
@@ -60,7 +70,7 @@ constexpr int64_t kSignBit = int64_t(1) << 63;
 [[gnu::always_inline]] inline void store(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
 [[gnu::always_inline]] inline bool none(LaneMask m) {
   int64_t any = 0;
-  for (int l = 0; l < kPatchLanes; ++l) any |= m[l];
+  for (int l = 0; l < kSimdDoubles; ++l) any |= m[l];
   return any == 0;
 }
 // std::abs, std::copysign, std::max, std::clamp and std::sqrt lane by lane.
@@ -71,21 +81,24 @@ constexpr int64_t kSignBit = int64_t(1) << 63;
 [[gnu::always_inline]] inline Lanes max(Lanes a, Lanes b) { return a < b ? b : a; }
 [[gnu::always_inline]] inline Lanes clamp01(Lanes x) { return x < 0.0 ? 0.0 : (1.0 < x ? 1.0 : x); }
 [[gnu::always_inline]] inline Lanes sqrt(Lanes x) {
-  for (int l = 0; l < kPatchLanes; ++l) x[l] = std::sqrt(x[l]);
+  for (int l = 0; l < kSimdDoubles; ++l) x[l] = std::sqrt(x[l]);
   return x;
 }
-}  // namespace
-
-bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLanes& ray,
-                                    PatchLaneHits& hits) {
-  const Lanes ox = load(ray.ox), oy = load(ray.oy), oz = load(ray.oz);
+// intersect_bilinear_patch_lanes on the lanes [first, first + kSimdDoubles): whether one of
+// them has a hit; their hits.count is set either way.
+[[gnu::always_inline]] inline bool intersect_lane_group(const BilinearPatch& patch,
+                                                        const PatchRayLanes& ray, int first,
+                                                        PatchLaneHits& hits) {
+  const Lanes ox = load(ray.ox + first), oy = load(ray.oy + first), oz = load(ray.oz + first);
   // Project onto the plane orthogonal to each ray through its origin: the ray becomes the
   // point 0, and the patch a 2-D bilinear map q(r, s) = A + r B + s C + r s D that must vanish.
   // Corners in the order p00, p01, p10, p11.
   Lanes qx[4], qy[4];
   {
-    const Lanes u1x = load(ray.u1x), u1y = load(ray.u1y), u1z = load(ray.u1z);
-    const Lanes u2x = load(ray.u2x), u2y = load(ray.u2y), u2z = load(ray.u2z);
+    const Lanes u1x = load(ray.u1x + first), u1y = load(ray.u1y + first),
+                u1z = load(ray.u1z + first);
+    const Lanes u2x = load(ray.u2x + first), u2y = load(ray.u2y + first),
+                u2z = load(ray.u2z + first);
     const Vec3* const corners[4] = {&patch.p00, &patch.p01, &patch.p10, &patch.p11};
     for (int k = 0; k < 4; ++k) {
       const Lanes ex = corners[k]->x - ox, ey = corners[k]->y - oy, ez = corners[k]->z - oz;
@@ -103,8 +116,11 @@ bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLa
   const Lanes sum[4] = {qx[0] + qy[0], qx[1] + qy[1], qx[2] + qy[2], qx[3] + qy[3]};
   const Lanes difference[4] = {qx[0] - qy[0], qx[1] - qy[1], qx[2] - qy[2], qx[3] - qy[3]};
   const LaneMask alive = ~(one_side(qx) | one_side(qy) | one_side(sum) | one_side(difference)) &
-                         (load(ray.length2) > 0.0);  // a zero direction hits nothing
-  if (none(alive)) return false;
+                         (load(ray.length2 + first) > 0.0);  // a zero direction hits nothing
+  if (none(alive)) {
+    std::fill(hits.count + first, hits.count + first + kSimdDoubles, 0);
+    return false;
+  }
   const Lanes Ax = qx[0], Ay = qy[0];
   const Lanes Bx = qx[2] - qx[0], By = qy[2] - qy[0];
   const Lanes Cx = qx[1] - qx[0], Cy = qy[1] - qy[0];
@@ -125,8 +141,9 @@ bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLa
   const Lanes roots[2] = {linear ? -c / b : q / a, c / q};
   const LaneMask real[2] = {linear ? ~(abs(b) <= tiny) : ~(discriminant < 0.0),
                             ~linear & ~(discriminant < 0.0) & (q != 0.0)};
-  const Lanes dx = load(ray.dx), dy = load(ray.dy), dz = load(ray.dz);
-  const Lanes t_min = load(ray.t_min), t_max = load(ray.t_max), length2 = load(ray.length2);
+  const Lanes dx = load(ray.dx + first), dy = load(ray.dy + first), dz = load(ray.dz + first);
+  const Lanes t_min = load(ray.t_min + first), t_max = load(ray.t_max + first),
+              length2 = load(ray.length2 + first);
   Lanes distance[2], r_of[2], s_of[2];
   LaneMask valid[2];
   for (int k = 0; k < 2; ++k) {
@@ -149,18 +166,32 @@ bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLa
     valid[k] = alive & real[k] & (s >= -eps) & (s <= 1 + eps) & (denominator != 0.0) &
                (r >= -eps) & (r <= 1 + eps) & (distance[k] > t_min) & (distance[k] < t_max);
   }
-  if (none(valid[0] | valid[1])) return false;
+  if (none(valid[0] | valid[1])) {
+    std::fill(hits.count + first, hits.count + first + kSimdDoubles, 0);
+    return false;
+  }
   // The valid roots, nearest first.
   const LaneMask swap = valid[0] & valid[1] & (distance[1] < distance[0]);
   const LaneMask second_first = ~valid[0] | swap;
-  store(hits.distance[0], second_first ? distance[1] : distance[0]);
-  store(hits.r[0], second_first ? r_of[1] : r_of[0]);
-  store(hits.s[0], second_first ? s_of[1] : s_of[0]);
-  store(hits.distance[1], swap ? distance[0] : distance[1]);
-  store(hits.r[1], swap ? r_of[0] : r_of[1]);
-  store(hits.s[1], swap ? s_of[0] : s_of[1]);
-  for (int l = 0; l < kPatchLanes; ++l) hits.count[l] = int(valid[0][l] != 0) + int(valid[1][l] != 0);
+  store(hits.distance[0] + first, second_first ? distance[1] : distance[0]);
+  store(hits.r[0] + first, second_first ? r_of[1] : r_of[0]);
+  store(hits.s[0] + first, second_first ? s_of[1] : s_of[0]);
+  store(hits.distance[1] + first, swap ? distance[0] : distance[1]);
+  store(hits.r[1] + first, swap ? r_of[0] : r_of[1]);
+  store(hits.s[1] + first, swap ? s_of[0] : s_of[1]);
+  for (int l = 0; l < kSimdDoubles; ++l)
+    hits.count[first + l] = int(valid[0][l] != 0) + int(valid[1][l] != 0);
   return true;
+}
+
+}  // namespace
+
+bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLanes& rays,
+                                    PatchLaneHits& hits) {
+  bool any_hit = false;
+  for (int group = 0; group < kPatchLanes; group += kSimdDoubles)
+    any_hit |= intersect_lane_group(patch, rays, group, hits);
+  return any_hit;
 }
 
 }  // namespace impasto

@@ -58,8 +58,8 @@ struct PatchLaneHits {
 };
 
 // intersect_bilinear_patch for every lane of `rays` (all kPatchLanes must be set), bit for bit
-// the same hits as one ray at a time. Returns whether any lane has a hit; `hits` holds
-// nothing of use otherwise.
+// the same hits as one ray at a time. Sets hits.count of every lane; returns whether any is
+// not 0.
 bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLanes& rays,
                                     PatchLaneHits& hits);
 

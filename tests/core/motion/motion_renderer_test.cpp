@@ -631,7 +631,8 @@ TEST(MotionRenderer, PacketsOfNeighbouringPixelsGiveThePixelsOfEachAlone) {
 TEST(MotionRenderer, TraceFragmentsOfAPacketAreThoseOfEachPixelAlone) {
   const Camera camera = test::camera_at({0, 0, 6}, 40, 30);
   MotionObject object;
-  object.tao = test::sample_motion(test::uv_sphere(6, 8, 0.7), uniform_sample_times(0.0, 1.0, 13),
+  const test::MeshData mesh = test::uv_sphere(6, 8, 0.7);
+  object.tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 13),
                                    [](const Vec3& p, double t) {
                                      return test::rotate_z(p, 2.0 * t) + Vec3(-1.5 + 3.0 * t, 0.2, 0);
                                    });
