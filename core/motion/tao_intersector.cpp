@@ -290,10 +290,11 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     first_chunk = std::min(first_chunk, first_interval / kChunkSamples);
     last_chunk = std::max(last_chunk, (last_interval + 1) / kChunkSamples);
   }
-  // Lanes past `count` repeat the last ray: the patch test computes every lane.
-  for (int i = 0; i < kPacketRays; ++i) {
-    const TaoRay& ray = rays[std::min(i, count - 1)];
-    c.patch_rays.set(i, PatchRay(ray.origin, ray.direction), ray.t_min, ray.t_max);
+  // The patch test computes every lane: those past `count` repeat the last ray.
+  for (int i = 0; i < count; ++i) {
+    const PatchRay patch_ray(rays[i].origin, rays[i].direction);
+    for (int lane = i; lane < (i + 1 < count ? i + 1 : kPacketRays); ++lane)
+      c.patch_rays.set(lane, patch_ray, rays[i].t_min, rays[i].t_max);
   }
   if (count == 1) {
     // One ray alone is faster through Embree's single-ray traversal.
