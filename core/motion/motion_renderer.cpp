@@ -330,35 +330,33 @@ const TimeCellSet* read_cells(const std::vector<MotionObject>& objects, double t
   size_t first_effect = 0;  // flat index of object k's first effect
   for (size_t k = 0; k < objects.size(); first_effect += objects[k++].effects.size())
     for (const TraceSegment& s : w.segments[k]) {
-      double first_cell = 0.0, last_cell = -1.0;
-      bool cells_known = false;
+      SegmentCells cut;
+      bool cut_known = false;
       for (size_t e = 0; e < objects[k].effects.size(); ++e) {
         const size_t flat = first_effect + e;
         if (!needed.active[flat]) continue;
         const std::vector<uint8_t>& triangles = (*needed.effect_triangles)[flat];
         if (!triangles.empty() && triangles[size_t(s.triangle)] == 0) continue;
         const auto [begin, end] = (*needed.effect_ranges)[flat];
-        // Every fragment of s lies in [s.time0, s.time1] (a cut k dt after s.time0's cell is
-        // >= s.time0 in floating point too).
+        // Every fragment of s lies in [s.time0, s.time1].
         if (s.time1 < begin || s.time0 > end) continue;
-        if (!cells_known) {
-          first_cell = std::max(std::floor(s.time0 / time_step), first);
-          last_cell = std::min(std::floor(s.time1 / time_step), last);
-          cells_known = true;
-        }
-        if (s.time0 == s.time1) {  // one fragment, in the first cell
-          if (first_cell <= last_cell && !(s.time1 < begin || s.time0 > end))
-            w.cell_keep[size_t(first_cell - first)] = 1;
+        if (s.time0 == s.time1) {  // one fragment, in the cell of its time
+          const double cell = std::floor(s.time0 / time_step);
+          if (cell >= first && cell <= last) w.cell_keep[size_t(cell - first)] = 1;
           continue;
         }
-        // The cells of the fragments overlapping [begin, end], give or take one for rounding,
-        // each checked on the fragment's times as resample_trace_times cuts them.
-        const double lo = std::max(first_cell, std::floor(std::max(begin, s.time0) / time_step) - 1.0);
-        const double hi = std::min(last_cell, std::floor(std::min(end, s.time1) / time_step) + 1.0);
+        if (!cut_known) {
+          cut = segment_cells(s.time0, s.time1, time_step);
+          cut_known = true;
+        }
+        // The cells of the pieces overlapping [begin, end], give or take one for rounding, each
+        // checked on the piece's times as resample_trace_times cuts them.
+        const double lo =
+            std::max({cut.first, first, std::floor(std::max(begin, s.time0) / time_step) - 1.0});
+        const double hi =
+            std::min({cut.last, last, std::floor(std::min(end, s.time1) / time_step) + 1.0});
         for (double c = lo; c <= hi; c += 1.0) {
-          const double time0 = c == first_cell ? std::max(s.time0, c * time_step)
-                                               : std::min(s.time1, c * time_step);
-          const double time1 = std::min(s.time1, (c + 1.0) * time_step);
+          const double time0 = cut.piece_begin(c), time1 = cut.piece_end(c);
           if (time1 > time0 && !(time1 < begin || time0 > end)) w.cell_keep[size_t(c - first)] = 1;
         }
       }

@@ -318,6 +318,17 @@ void evaluate_fragment(const TimeAggregateObject& tao, const TraceSegment& segme
   f.center = interpolate(f, center_time);
 }
 
+SegmentCells segment_cells(double time0, double time1, double time_step) {
+  SegmentCells c;
+  c.time0 = time0, c.time1 = time1, c.time_step = time_step;
+  c.first = std::floor(time0 / time_step);
+  c.last = std::floor(time1 / time_step);
+  const double sliver = 1e-9 * time_step;
+  if (c.last > c.first && time1 - c.last * time_step < sliver) c.last -= 1.0;
+  if (c.last > c.first && (c.first + 1.0) * time_step - time0 < sliver) c.first += 1.0;
+  return c;
+}
+
 void resample_trace_times(const std::vector<TraceSegment>& segments, double time_step, int object,
                           std::vector<FragmentTimes>& fragments, double needed_begin,
                           double needed_end, const TimeCellSet* cells) {
@@ -325,32 +336,34 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
   const double last_needed = std::floor(std::min(needed_end, 1e300) / time_step);
   for (size_t index = 0; index < segments.size(); ++index) {
     const TraceSegment& s = segments[index];
-    const double first_cell = std::max(std::floor(s.time0 / time_step), first_needed);
-    const double last_cell = std::min(std::floor(s.time1 / time_step), last_needed);
-    if (first_cell > last_cell) continue;
     const double span = s.time1 - s.time0;
     if (span == 0.0) {
-      if (cells && !cells->contains(first_cell)) continue;
+      const double cell = std::floor(s.time0 / time_step);
+      if (cell < first_needed || cell > last_needed || (cells && !cells->contains(cell))) continue;
       FragmentTimes& f = fragments.emplace_back();
       f.object = object;
       f.segment = int(index);
-      f.cell = first_cell;
+      f.cell = cell;
       f.time0 = f.time1 = f.center_time = s.time0;
       f.depth0 = f.depth1 = f.center_depth = s.depth0 + 0.5 * (s.depth1 - s.depth0);
       continue;
     }
+    const SegmentCells cut = segment_cells(s.time0, s.time1, time_step);
+    const double first_cell = std::max(cut.first, first_needed);
+    const double last_cell = std::min(cut.last, last_needed);
+    if (first_cell > last_cell) continue;
     // The depth at `time` in [time0, time1], linear along the segment.
     const auto depth_at = [&](double time) {
-      const double x = span > 0.0 ? std::clamp((time - s.time0) / span, 0.0, 1.0) : 0.5;
+      const double x = std::clamp((time - s.time0) / span, 0.0, 1.0);
       return s.depth0 + x * (s.depth1 - s.depth0);
     };
-    // Cell k covers [k dt, (k+1) dt); each cut is computed once, so neighbours share it (the
-    // depth at a cut only when a fragment ends or begins there).
-    double begin = std::max(s.time0, first_cell * time_step);
+    // Each cut is computed once, so neighbours share it (the depth at a cut only when a
+    // fragment ends or begins there).
+    double begin = cut.piece_begin(first_cell);
     double begin_depth = 0.0;
     bool begin_depth_known = false;
     for (double cell = first_cell; cell <= last_cell; cell += 1.0) {
-      const double end = std::min(s.time1, (cell + 1.0) * time_step);
+      const double end = cut.piece_end(cell);
       if (end > begin && (!cells || cells->contains(cell))) {
         if (!begin_depth_known) begin_depth = depth_at(begin);
         const double end_depth = depth_at(end);

@@ -99,6 +99,20 @@ struct TimeCellSet {
   }
 };
 
+// How a segment [time0, time1] (time0 < time1) is cut at the multiples of the step dt
+// (§5.3.4): into one piece per cell k = first ... last of the grid of cells [k dt, (k+1) dt),
+// piece k being [k == first ? time0 : k dt, k == last ? time1 : (k+1) dt]. A piece shorter
+// than 1e-9 dt at either end is joined to its neighbour rather than made a fragment of its own:
+// a TAO sampled at the grid's own spacing has its sample times on the cuts, and their rounding
+// against k dt would otherwise leave a sliver of rounding error at the end of every segment.
+struct SegmentCells {
+  double first = 0.0, last = -1.0;  // cells k (integers)
+  double time0 = 0.0, time1 = 0.0, time_step = 1.0;
+  double piece_begin(double cell) const { return cell == first ? time0 : cell * time_step; }
+  double piece_end(double cell) const { return cell == last ? time1 : (cell + 1.0) * time_step; }
+};
+SegmentCells segment_cells(double time0, double time1, double time_step);
+
 // §5.3.4 on times only: what resample_trace_segments computes, as FragmentTimes appended to
 // `fragments` (same parameters, same fragments in the same order). With `cells`, only the
 // fragments of those cells are produced (the others are left out, the kept ones unchanged).
@@ -150,8 +164,8 @@ TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& 
                             double time, const Vec3& origin, const Vec3& direction,
                             unsigned fields = kAllTraceFields);
 
-// §5.3.4: cuts every segment at the multiples of `time_step` (> 0) and appends one fragment
-// per piece to `fragments`, tagged with `object`. A segment of zero duration gives one fragment.
+// §5.3.4: cuts every segment at the multiples of `time_step` (> 0; segment_cells) and appends
+// one fragment per piece to `fragments`, tagged with `object`. A segment of zero duration gives one fragment.
 // Only the cells [k dt, (k+1) dt) that overlap [needed_begin, needed_end] are produced (the
 // times some effect of the scene reads). With evaluate = false only the times and depths of
 // the fragments' points are set (enough for mark_visible_fragments); evaluate_fragment fills

@@ -113,6 +113,48 @@ TEST(Traces, RotatingRodConvergesToTheAnalyticTrace) {
   EXPECT_LT(e129, e33 / 8);
 }
 
+// §5.3.4 cuts segments at the multiples of dt. With the renderer's default step, the sample
+// spacing of a uniformly sampled TAO, the cuts fall on the sample times, which every segment
+// starts or ends at (it lies in one interval): each segment is then one fragment, not one plus
+// a sliver of rounding error in the next cell (k dt and the sample time i / (N - 1) differ in
+// the last bit). With a step that does not divide the intervals, the pieces of a segment still
+// cover it exactly, cut at the multiples of dt.
+TEST(Traces, ResamplingAtTheSampleSpacingLeavesNoSlivers) {
+  const int samples = 100;
+  const test::MeshData mesh = test::uv_sphere(8, 12, 1.0);
+  const auto tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, samples),
+                                       [](const Vec3& p, double t) {
+                                         return test::rotate_z(p, 7.0 * t) + Vec3(2.0 * t - 1.0, 0, 0);
+                                       });
+  size_t segment_count = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Vec3 origin(-1.2 + 0.06 * k, 0.05 * std::sin(double(k)), 5.0), direction(0, 0, -1);
+    const std::vector<TraceSegment> segments = trace(*tao, origin, direction);
+    segment_count += segments.size();
+    for (const double step : {1.0 / (samples - 1), 0.0037}) {
+      std::vector<FragmentTimes> fragments;
+      resample_trace_times(segments, step, 0, fragments);
+      std::vector<double> covered(segments.size(), 0.0);
+      for (const FragmentTimes& f : fragments) {
+        const TraceSegment& s = segments[size_t(f.segment)];
+        covered[size_t(f.segment)] += f.time1 - f.time0;
+        // Interior cuts lie on the grid; the first and last pieces end at the segment's ends.
+        EXPECT_TRUE(f.time0 == s.time0 || f.time0 == f.cell * step);
+        EXPECT_TRUE(f.time1 == s.time1 || f.time1 == (f.cell + 1.0) * step);
+        if (s.time1 > s.time0) {
+          EXPECT_GT(f.time1 - f.time0, 1e-9 * step);
+        }
+      }
+      for (size_t i = 0; i < segments.size(); ++i)
+        EXPECT_NEAR(covered[i], segments[i].time1 - segments[i].time0, 1e-15);
+      if (step == 1.0 / (samples - 1)) {
+        EXPECT_EQ(fragments.size(), segments.size());
+      }
+    }
+  }
+  EXPECT_GT(segment_count, 400u);
+}
+
 TEST(Traces, SharedEdgeHitAtASampleTimeIsCountedOnce) {
   // Square of two triangles split by the diagonal y = x, translating along x; at t = 0.5 (a
   // sample) the diagonal passes exactly through the ray at the origin.
