@@ -386,7 +386,7 @@ void trace_objects(const Camera& camera,
       object_hits[i] = &(*hits[i])[k];
       object_hits[i]->clear();
     }
-    intersectors[k]->intersect_packet(rays, count, object_hits);
+    intersectors[k]->intersect_packet(rays, count, object_hits, /*sorted=*/false);
   }
 }
 

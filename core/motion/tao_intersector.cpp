@@ -248,13 +248,7 @@ float embree_tfar(const TaoRay& ray) {
 // A primitive referenced from several BVH leaves reports the same hit more than once, with
 // the same distance (the same double computation): adjacent after sorting.
 void sort_and_deduplicate(std::vector<TaoHit>& hits, size_t first) {
-  std::sort(hits.begin() + long(first), hits.end(), [](const TaoHit& x, const TaoHit& y) {
-    if (x.distance != y.distance) return x.distance < y.distance;
-    if (x.on_patch != y.on_patch) return x.on_patch < y.on_patch;
-    if (x.step != y.step) return x.step < y.step;
-    if (x.primitive != y.primitive) return x.primitive < y.primitive;
-    return x.time < y.time;
-  });
+  std::sort(hits.begin() + long(first), hits.end(), ray_order);
   hits.erase(std::unique(hits.begin() + long(first), hits.end()), hits.end());
 }
 
@@ -269,7 +263,7 @@ void TaoIntersector::intersect_all(const Vec3& origin, const Vec3& direction, do
 }
 
 void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
-                                      std::vector<TaoHit>* const* hits) const {
+                                      std::vector<TaoHit>* const* hits, bool sorted) const {
   if (count < 1 || count > kPacketRays)
     throw std::invalid_argument("TaoIntersector::intersect_packet: 1 to " +
                                 std::to_string(kPacketRays) + " rays, not " + std::to_string(count));
@@ -342,7 +336,8 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
       rtcIntersect8(valid, impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &packet);
     }
   }
-  for (int i = 0; i < count; ++i) sort_and_deduplicate(*hits[i], first_hit[i]);
+  if (sorted)
+    for (int i = 0; i < count; ++i) sort_and_deduplicate(*hits[i], first_hit[i]);
 }
 
 }  // namespace impasto

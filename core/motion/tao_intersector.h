@@ -26,11 +26,24 @@ struct TaoHit {
   int primitive;    // triangle index (triangle) or edge index (patch)
   bool on_patch;
   double a, b;      // triangle: barycentric (u, v) of corners 1, 2; patch: (r, s) of Eq. 5.2
+  // The same hit: a primitive that Embree visits twice reports it twice. Both roots of a patch
+  // can lie at the same distance (a planar patch folded over itself, seen face on) at two times:
+  // those are two hits.
   bool operator==(const TaoHit& o) const {
     return on_patch == o.on_patch && step == o.step && primitive == o.primitive &&
-           distance == o.distance;
+           distance == o.distance && time == o.time;
   }
 };
+
+// The order intersect_all sorts a ray's hits in: by distance, ties (one point on several
+// primitives) by kind, sample, primitive and time.
+inline bool ray_order(const TaoHit& x, const TaoHit& y) {
+  if (x.distance != y.distance) return x.distance < y.distance;
+  if (x.on_patch != y.on_patch) return x.on_patch < y.on_patch;
+  if (x.step != y.step) return x.step < y.step;
+  if (x.primitive != y.primitive) return x.primitive < y.primitive;
+  return x.time < y.time;
+}
 
 // A ray of intersect_packet: origin + distance * direction for distance in (t_min, t_max),
 // reporting the primitives of the sample intervals [first_interval, last_interval].
@@ -63,9 +76,12 @@ class TaoIntersector {
 
   // intersect_all for `count` rays at once (1 to kPacketRays), appending the hits of rays[i]
   // to *hits[i]: the same hits, in the same order. The rays go through Embree as one packet,
-  // so the rays of neighbouring pixels share the traversal of the BVHs. Throws
+  // so the rays of neighbouring pixels share the traversal of the BVHs. With sorted = false
+  // the hits come in the order Embree finds them, and a primitive Embree visits twice is
+  // reported twice (for a caller that groups the hits anyway: build_trace_segments). Throws
   // std::invalid_argument for another count.
-  void intersect_packet(const TaoRay* rays, int count, std::vector<TaoHit>* const* hits) const;
+  void intersect_packet(const TaoRay* rays, int count, std::vector<TaoHit>* const* hits,
+                        bool sorted = true) const;
 
   const TimeAggregateObject& tao() const { return tao_; }
   // Bytes Embree allocated for this scene (BVH, its own copies), as counted by the device's

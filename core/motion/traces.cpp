@@ -100,8 +100,7 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
   const int last_interval = tao.sample_count() - 2;
   // Each (TVE, hit) pair as one integer key: from the high bits down, the TVE's interval, its
   // triangle and the hit's index. Sorting the keys sorts by TVE (interval-major, as
-  // interval * N_F + triangle), and hits are sorted by distance, so each TVE's hits stay in
-  // ray order.
+  // interval * N_F + triangle); each TVE's few hits are then put in ray order (ray_order).
   const int hit_bits = bit_width(uint64_t(hits.size()));
   const int triangle_bits = bit_width(n_f);
   const int tve_shift = hit_bits + triangle_bits;  // of the interval
@@ -137,7 +136,7 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
   s.keys.resize(count);
   // Keys are written in hit order, so the hit bits need no sorting pass.
   sort_keys(s.keys, s.sort_buffer, hit_bits, key_bits);
-  const std::vector<uint64_t>& keys = s.keys;
+  std::vector<uint64_t>& keys = s.keys;
   const auto hit_of = [&](size_t k) { return int(keys[k] & hit_mask); };
 
   s.parent.resize(hits.size());
@@ -178,6 +177,15 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
     const uint64_t tve = keys[first] >> hit_bits;
     size_t last = first + 1;
     while (last < keys.size() && (keys[last] >> hit_bits) == tve) ++last;
+    // The TVE's hits in ray order (insertion sort: there are two, as a rule).
+    for (size_t i = first + 1; i < last; ++i) {
+      const uint64_t key = keys[i];
+      const TaoHit& hit = hits[size_t(key & hit_mask)];
+      size_t j = i;
+      for (; j > first && ray_order(hit, hits[size_t(keys[j - 1] & hit_mask)]); --j)
+        keys[j] = keys[j - 1];
+      keys[j] = key;
+    }
     if (last == first + 1) {  // a lone hit: no segment
       first = last;
       continue;

@@ -31,7 +31,8 @@ struct TraceSegment {
 // as on shared edges: same distance and time within 1e-9 relative), and pairs them in order
 // into segments. A TVE with an odd number of hits (the ray grazed its boundary) gives none.
 // Segments that share a hit (adjacent TVEs) belong to the same connected component; components
-// are numbered from 0. `hits` are those of one ray, sorted by distance (intersect_all).
+// are numbered from 0. `hits` are those of one ray, in any order (intersect_all sorts them by
+// distance; intersect_packet unsorted may repeat one): the segments do not depend on it.
 std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
                                                const std::vector<TaoHit>& hits);
 // The same, written to `segments` (cleared first), so that a caller tracing many rays reuses

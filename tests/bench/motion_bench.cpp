@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <ctime>
 #include <string>
@@ -82,9 +83,20 @@ double cpu_seconds() {
          1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
+// FNV-1a of the frame's premultiplied RGBA floats: two builds that print the same value
+// rendered the same pixels, bit for bit.
+uint64_t pixel_hash(const ImageRGBA& image) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(image.data());
+  uint64_t hash = 14695981039346656037ull;
+  for (size_t i = 0; i < image.pixel_count() * sizeof(Vec4f); ++i)
+    hash = (hash ^ bytes[i]) * 1099511628211ull;
+  return hash;
+}
+
 // Wall-clock seconds of one frame (TAO scene build included); `cpu` gets the process CPU
-// seconds it took (the machine is shared: wall time alone depends on the other load).
-double render_seconds(const Scene& scene, double& mib, double& cpu) {
+// seconds it took (the machine is shared: wall time alone depends on the other load), `hash`
+// the pixel_hash of the frame.
+double render_seconds(const Scene& scene, double& mib, double& cpu, uint64_t& hash) {
   std::unique_ptr<MotionRenderer> renderer;
   const double cpu_start = cpu_seconds();
   const double seconds = median_seconds(1, [&] {
@@ -94,6 +106,7 @@ double render_seconds(const Scene& scene, double& mib, double& cpu) {
   });
   cpu = cpu_seconds() - cpu_start;
   mib = double(renderer->memory_bytes()) / double(1 << 20);
+  hash = pixel_hash(renderer->combined());
   return seconds;
 }
 
@@ -271,30 +284,34 @@ int main(int argc, char** argv) {
     return 0;
   }
   double ball_mib = 0, rod_mib = 0, mesh_mib = 0, cpu = 0;
+  uint64_t hash = 0;
   if (run_ball) {
-  const double ball_s = render_seconds(ball, ball_mib, cpu);
+  const double ball_s = render_seconds(ball, ball_mib, cpu, hash);
   std::printf("ball_triangles: %d\n", ball.object.tao->triangle_count());
   std::printf("ball_samples: %d\n", ball.object.tao->sample_count());
   std::printf("ball_s: %.3f\n", ball_s);
   std::printf("ball_cpu_s: %.3f\n", cpu);
   std::printf("ball_tao_mib: %.2f\n", ball_mib);
+  std::printf("ball_pixel_hash: %016llx\n", (unsigned long long)hash);
   std::fflush(stdout);
   }
   if (run_rod) {
-  const double rod_s = render_seconds(rod, rod_mib, cpu);
+  const double rod_s = render_seconds(rod, rod_mib, cpu, hash);
   std::printf("rod_triangles: %d\n", rod.object.tao->triangle_count());
   std::printf("rod_s: %.3f\n", rod_s);
   std::printf("rod_cpu_s: %.3f\n", cpu);
   std::printf("rod_tao_mib: %.2f\n", rod_mib);
+  std::printf("rod_pixel_hash: %016llx\n", (unsigned long long)hash);
   std::fflush(stdout);
   }
   if (run_mesh) {
-  const double mesh_s = render_seconds(mesh37k, mesh_mib, cpu);
+  const double mesh_s = render_seconds(mesh37k, mesh_mib, cpu, hash);
   std::printf("mesh37k_triangles: %d\n", mesh37k.object.tao->triangle_count());
   std::printf("mesh37k_resolution: %dx%d\n", mesh_width, mesh_height);
   std::printf("mesh37k_s: %.3f\n", mesh_s);
   std::printf("mesh37k_cpu_s: %.3f\n", cpu);
   std::printf("mesh37k_tao_mib: %.2f\n", mesh_mib);
+  std::printf("mesh37k_pixel_hash: %016llx\n", (unsigned long long)hash);
   }
   return 0;
 }

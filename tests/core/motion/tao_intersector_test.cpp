@@ -103,6 +103,42 @@ TEST(TaoIntersector, ReportsEveryPatchRootOnceEvenOnPatchBoundaries) {
 
 // A ray lying in the plane of a translating edge's patch, and one just off it: the grazing
 // cases give the brute-force answer.
+// An edge that turns about a point near its middle sweeps a planar patch folded over itself:
+// points of the fold are covered twice, at two times, both at the same distance from a ray
+// that sees the plane face on. Both roots are hits (not one hit reported twice), with packets
+// and unsorted packets too.
+TEST(TaoIntersector, BothRootsOfAFoldedPatchAtOneDistanceAreTwoHits) {
+  test::MeshData triangle;
+  triangle.vertices = {{-0.5, 0.1, 0.0}, {0.6, 0.1, 0.0}, {0.0, 0.8, 0.0}};
+  triangle.triangles = {{0, 1, 2}};
+  const auto tao = test::sample_motion(triangle, uniform_sample_times(0.0, 1.0, 2),
+                                       [](const Vec3& p, double t) { return test::rotate_z(p, 1.2 * t); });
+  const TaoIntersector intersector(*tao);
+  int folded = 0;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) {
+      const Vec3 origin(-0.6 + 0.03 * i, -0.6 + 0.035 * j, 3.0), direction(0, 0, -1);
+      const auto expected = brute_force_patch_hits(*tao, origin, direction, 0, 0);
+      ASSERT_EQ(patch_hits(intersector, origin, direction, 0, 0), expected);
+      for (size_t k = 1; k < expected.size(); ++k)
+        folded += std::get<0>(expected[k]) == std::get<0>(expected[k - 1]) &&
+                  std::get<1>(expected[k]) == std::get<1>(expected[k - 1]) &&
+                  std::get<2>(expected[k]) == std::get<2>(expected[k - 1]);
+      // Unsorted packet hits: the same set.
+      const TaoRay ray{origin, direction, 0.0, 1e30, 0, 0};
+      std::vector<TaoHit> unsorted;
+      std::vector<TaoHit>* const out = &unsorted;
+      intersector.intersect_packet(&ray, 1, &out, /*sorted=*/false);
+      std::vector<std::tuple<int, int, double, double, double>> patch;
+      for (const TaoHit& h : unsorted)
+        if (h.on_patch) patch.emplace_back(h.step, h.primitive, h.distance, h.a, h.b);
+      std::sort(patch.begin(), patch.end());
+      patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
+      ASSERT_EQ(patch, expected);
+    }
+  EXPECT_GT(folded, 10);
+}
+
 TEST(TaoIntersector, GrazingRaysAlongAPlanarPatchMatchTheDoubleTest) {
   test::MeshData tri;
   tri.vertices = {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0, 0.5, 0}};

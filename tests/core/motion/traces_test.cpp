@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 
 namespace impasto {
@@ -153,6 +154,43 @@ TEST(Traces, ResamplingAtTheSampleSpacingLeavesNoSlivers) {
     }
   }
   EXPECT_GT(segment_count, 400u);
+}
+
+// The renderer takes the hits in Embree's order, some of them twice: the segments must be
+// those of the sorted hits, field for field, components numbered alike.
+TEST(Traces, SegmentsDoNotDependOnTheOrderOfTheHits) {
+  const test::MeshData mesh = test::uv_sphere(6, 8, 1.0);
+  const auto tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 17),
+                                       [](const Vec3& p, double t) {
+                                         return test::rotate_z(test::rotate_y(p, 4.0 * t), 3.0 * t) +
+                                                Vec3(1.5 * t - 0.75, 0, 0);
+                                       });
+  std::mt19937 random(11);
+  size_t segment_count = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Vec3 origin(-1.0 + 0.035 * k, 0.3 * std::sin(double(k)), 5.0), direction(0, 0, -1);
+    std::vector<TaoHit> hits;
+    const std::vector<TraceSegment> sorted = trace(*tao, origin, direction, &hits);
+    segment_count += sorted.size();
+    std::vector<TaoHit> shuffled = hits;
+    for (size_t i = 0; i < hits.size(); i += 3) shuffled.push_back(hits[i]);  // repeats
+    std::shuffle(shuffled.begin(), shuffled.end(), random);
+    const std::vector<TraceSegment> segments = build_trace_segments(*tao, shuffled);
+    ASSERT_EQ(segments.size(), sorted.size());
+    for (size_t i = 0; i < sorted.size(); ++i) {
+      const TraceSegment &a = sorted[i], &b = segments[i];
+      EXPECT_EQ(a.triangle, b.triangle);
+      EXPECT_EQ(a.interval, b.interval);
+      EXPECT_EQ(a.component, b.component);
+      EXPECT_EQ(a.time0, b.time0);
+      EXPECT_EQ(a.time1, b.time1);
+      EXPECT_EQ(a.depth0, b.depth0);
+      EXPECT_EQ(a.depth1, b.depth1);
+      EXPECT_EQ(a.barycentric0, b.barycentric0);
+      EXPECT_EQ(a.barycentric1, b.barycentric1);
+    }
+  }
+  EXPECT_GT(segment_count, 300u);
 }
 
 TEST(Traces, SharedEdgeHitAtASampleTimeIsCountedOnce) {
