@@ -166,11 +166,11 @@ TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& 
                             unsigned fields = kAllTraceFields);
 
 // §5.3.4: cuts every segment at the multiples of `time_step` (> 0; segment_cells) and appends
-// one fragment per piece to `fragments`, tagged with `object`. A segment of zero duration gives one fragment.
-// Only the cells [k dt, (k+1) dt) that overlap [needed_begin, needed_end] are produced (the
-// times some effect of the scene reads). With evaluate = false only the times and depths of
-// the fragments' points are set (enough for mark_visible_fragments); evaluate_fragment fills
-// in the rest for the fragments an effect will read.
+// one fragment per piece to `fragments`, tagged with `object`. A segment of zero duration gives
+// one fragment. Only the cells [k dt, (k+1) dt) that overlap [needed_begin, needed_end] are
+// produced (the times some effect of the scene reads). With evaluate = false only the times
+// and depths of the fragments' points are set (enough for mark_visible_fragments);
+// evaluate_fragment fills in the rest for the fragments an effect will read.
 void resample_trace_segments(const TimeAggregateObject& tao,
                              const std::vector<TraceSegment>& segments, const Vec3& origin,
                              const Vec3& direction, double time_step, int object,
