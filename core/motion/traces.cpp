@@ -44,21 +44,17 @@ int bit_width(uint64_t n) {
   return bits;
 }
 
-// Sorts `keys` ascending: insertion sort for the few keys of a typical ray, else least
-// significant digit radix sort on bits [sorted_bits, key_bits) (8 bits a pass), which beats
-// comparison sorts on the hundreds of random keys of a finely sampled TAO. The keys must
+// Sorts `keys` ascending: std::sort for the few keys of a typical ray (in Embree's order, too
+// shuffled for an insertion sort), else least significant digit radix sort on bits
+// [sorted_bits, key_bits) (8 bits a pass), which beats comparison sorts on the hundreds of
+// random keys of a finely sampled TAO. The keys must
 // already be ascending in their `sorted_bits` low bits wherever the higher bits are equal
 // (the radix sort is stable).
 void sort_keys(std::vector<uint64_t>& keys, std::vector<uint64_t>& scratch, int sorted_bits,
                int key_bits) {
   const size_t n = keys.size();
   if (n <= 48) {
-    for (size_t i = 1; i < n; ++i) {
-      const uint64_t k = keys[i];
-      size_t j = i;
-      for (; j > 0 && keys[j - 1] > k; --j) keys[j] = keys[j - 1];
-      keys[j] = k;
-    }
+    std::sort(keys.begin(), keys.end());
     return;
   }
   scratch.resize(n);
