@@ -5,8 +5,9 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__SSE2__)
 #include <immintrin.h>
-#include <utility>
+#endif
 
 namespace impasto {
 
@@ -70,16 +71,32 @@ constexpr int64_t kSignBit = int64_t(1) << 63;
   return v;
 }
 [[gnu::always_inline]] inline void store(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
-// No lane of the mask is set; the square root lane by lane (GCC's vector extensions have none).
+// No lane of the mask is set; the square root lane by lane (GCC's vector extensions have none):
+// one instruction each on x86, else lane after lane.
 #if defined(__AVX512F__)
-[[gnu::always_inline]] inline bool none(LaneMask m) { return _mm512_test_epi64_mask(__m512i(m), __m512i(m)) == 0; }
-[[gnu::always_inline]] inline Lanes sqrt(Lanes x) { return _mm512_sqrt_pd(x); }
+[[gnu::always_inline]] inline bool none(LaneMask m) {
+  return _mm512_test_epi64_mask(__m512i(m), __m512i(m)) == 0;
+}
+// (Masked: _mm512_sqrt_pd starts from an undefined vector, which GCC 12 warns is uninitialized.)
+[[gnu::always_inline]] inline Lanes sqrt(Lanes x) { return _mm512_maskz_sqrt_pd(0xff, x); }
 #elif defined(__AVX__)
-[[gnu::always_inline]] inline bool none(LaneMask m) { return _mm256_testz_si256(__m256i(m), __m256i(m)) != 0; }
+[[gnu::always_inline]] inline bool none(LaneMask m) {
+  return _mm256_testz_si256(__m256i(m), __m256i(m)) != 0;
+}
 [[gnu::always_inline]] inline Lanes sqrt(Lanes x) { return _mm256_sqrt_pd(x); }
-#else
+#elif defined(__SSE2__)
 [[gnu::always_inline]] inline bool none(LaneMask m) { return _mm_movemask_pd(__m128d(m)) == 0; }
 [[gnu::always_inline]] inline Lanes sqrt(Lanes x) { return _mm_sqrt_pd(x); }
+#else
+[[gnu::always_inline]] inline bool none(LaneMask m) {
+  int64_t any = 0;
+  for (int l = 0; l < kSimdDoubles; ++l) any |= m[l];
+  return any == 0;
+}
+[[gnu::always_inline]] inline Lanes sqrt(Lanes x) {
+  for (int l = 0; l < kSimdDoubles; ++l) x[l] = std::sqrt(x[l]);
+  return x;
+}
 #endif
 // std::abs, std::copysign, std::max and std::clamp lane by lane.
 [[gnu::always_inline]] inline Lanes abs(Lanes x) { return Lanes(LaneMask(x) & ~kSignBit); }
@@ -87,7 +104,9 @@ constexpr int64_t kSignBit = int64_t(1) << 63;
   return Lanes((LaneMask(x) & ~kSignBit) | (LaneMask(sign) & kSignBit));
 }
 [[gnu::always_inline]] inline Lanes max(Lanes a, Lanes b) { return a < b ? b : a; }
-[[gnu::always_inline]] inline Lanes clamp01(Lanes x) { return x < 0.0 ? 0.0 : (1.0 < x ? 1.0 : x); }
+[[gnu::always_inline]] inline Lanes clamp01(Lanes x) {
+  return x < 0.0 ? 0.0 : (1.0 < x ? 1.0 : x);
+}
 // intersect_bilinear_patch_lanes on the lanes [first, first + kSimdDoubles): whether one of
 // them has a hit; their hits.count is set either way.
 [[gnu::always_inline]] inline bool intersect_lane_group(const BilinearPatch& patch,
