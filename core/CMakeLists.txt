@@ -1,4 +1,18 @@
 # The core library: one concept per header/source pair, grouped by module (see shared/DESIGN.md).
+# The motion renderer, the hot loop of stylized motion frames, is built for the CPU of
+# IMPASTO_CPU (below).
+set(impasto_motion_sources
+  motion/time_aggregate_object.cpp
+  motion/adaptive_sampling.cpp
+  motion/bilinear_patch.cpp
+  motion/tao_intersector.cpp
+  motion/traces.cpp
+  motion/motion_shading.cpp
+  motion/motion_effects.cpp
+  motion/coverage_composite.cpp
+  motion/motion_renderer.cpp
+  render/frame_merge.cpp
+)
 add_library(impasto_core
   base/camera.cpp
   base/frame_memory.cpp
@@ -32,17 +46,8 @@ add_library(impasto_core
   canvas/proxy_mesh.cpp
   canvas/proxy_distance.cpp
   canvas/sculpted_canvas.cpp
-  motion/time_aggregate_object.cpp
-  motion/adaptive_sampling.cpp
-  motion/bilinear_patch.cpp
-  motion/tao_intersector.cpp
-  motion/traces.cpp
-  motion/motion_shading.cpp
-  motion/motion_effects.cpp
-  motion/coverage_composite.cpp
-  motion/motion_renderer.cpp
-  render/frame_merge.cpp
   embedding/ray_field_model.cpp
+  ${impasto_motion_sources}
 )
 target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc
@@ -50,14 +55,10 @@ target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::t
 target_compile_options(impasto_core PRIVATE $<$<CONFIG:Release>:-O3>)
 # No core code reads errno after a math call: without it, sqrt and friends can run in SIMD.
 target_compile_options(impasto_core PRIVATE -fno-math-errno)
-# The motion renderer, the hot loop of stylized motion frames, for the CPU of IMPASTO_CPU (the
-# rest of the core does not gain from it, and Eigen's AVX-512 code makes GCC 12 warn).
-set_source_files_properties(
-  motion/time_aggregate_object.cpp motion/adaptive_sampling.cpp motion/tao_intersector.cpp
-  motion/traces.cpp motion/motion_shading.cpp motion/motion_effects.cpp
-  motion/coverage_composite.cpp motion/motion_renderer.cpp render/frame_merge.cpp
-  PROPERTIES COMPILE_OPTIONS -march=${IMPASTO_CPU})
+# The motion sources for the CPU of IMPASTO_CPU (the rest of the core does not gain from it, and
+# Eigen's AVX-512 code makes GCC 12 warn).
+set_source_files_properties(${impasto_motion_sources} PROPERTIES COMPILE_OPTIONS
+                            -march=${IMPASTO_CPU})
 # The patch test's SIMD lanes (GCC vector extensions) may be wider than the CPU's registers:
 # GCC warns that they would be passed differently then, but they never cross a function call.
-set_source_files_properties(motion/bilinear_patch.cpp PROPERTIES COMPILE_OPTIONS
-                            "-march=${IMPASTO_CPU};-Wno-psabi")
+set_property(SOURCE motion/bilinear_patch.cpp APPEND PROPERTY COMPILE_OPTIONS -Wno-psabi)
