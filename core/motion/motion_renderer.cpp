@@ -462,6 +462,14 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
 }
 }  // namespace
 
+namespace {
+// The per-thread buffers of one packet of rays: each ray's hits (per object), and one ray's.
+struct PacketWorkspace {
+  std::vector<std::vector<TaoHit>> hits[TaoIntersector::kPacketRays];
+  RayWorkspace ray;
+};
+}  // namespace
+
 std::vector<TraceFragment> MotionRenderer::trace_fragments(const Vec2& pixel) const {
   std::vector<TraceFragment> fragments;
   std::vector<TraceFragment>* const out = &fragments;
@@ -477,20 +485,19 @@ void MotionRenderer::trace_fragments(const Vec2* pixels, int count,
     throw std::invalid_argument("trace_fragments: 1 to " +
                                 std::to_string(TaoIntersector::kPacketRays) + " pixels, not " +
                                 std::to_string(count));
-  RayWorkspace w;
-  std::vector<std::vector<TaoHit>> hits[TaoIntersector::kPacketRays];
-  std::vector<std::vector<TaoHit>>* hits_of[TaoIntersector::kPacketRays] = {};
+  thread_local PacketWorkspace b;
+  std::vector<std::vector<TaoHit>>* hits[TaoIntersector::kPacketRays] = {};
   const std::vector<std::pair<int, int>>* intervals[TaoIntersector::kPacketRays] = {};
   for (int i = 0; i < count; ++i) {
-    hits_of[i] = &hits[i];
+    hits[i] = &b.hits[i];
     intervals[i] = &needed_intervals_;
   }
-  trace_objects(camera_, intersectors_, pixels, intervals, count, hits_of);
+  trace_objects(camera_, intersectors_, pixels, intervals, count, hits);
   for (int i = 0; i < count; ++i) {
     Vec3 direction;
     collect_fragments(camera_, objects_, time_step_, {needed_begin_, needed_end_, include_occluded_},
-                      pixels[i], hits[i], w, direction);
-    out[i]->assign(w.fragments.begin(), w.fragments.begin() + long(w.fragment_count));
+                      pixels[i], b.hits[i], b.ray, direction);
+    out[i]->assign(b.ray.fragments.begin(), b.ray.fragments.begin() + long(b.ray.fragment_count));
   }
 }
 
@@ -565,14 +572,6 @@ std::vector<CoverageFragment> MotionRenderer::coverage_fragments(const Vec2& pix
   packet_fragments(&pixel, &needs_of_ray, 1, &out);
   return emitted;
 }
-
-namespace {
-// The per-thread buffers of one packet of rays: each ray's hits (per object), and one ray's.
-struct PacketWorkspace {
-  std::vector<std::vector<TaoHit>> hits[TaoIntersector::kPacketRays];
-  RayWorkspace ray;
-};
-}  // namespace
 
 void MotionRenderer::packet_fragments(const Vec2* pixels, const MotionPixelNeeds* const* needs,
                                       int count, std::vector<CoverageFragment>* const* out) const {
