@@ -41,7 +41,7 @@ int intersect_bilinear_patch(const BilinearPatch& patch, const PatchRay& ray, do
 
 // Up to kPatchLanes rays (those of a ray packet) tested against one patch at once, stored lane
 // by lane (a structure of arrays) so that the test runs on all of them in SIMD.
-constexpr int kPatchLanes = 8;
+constexpr int kPatchLanes = 16;
 struct PatchRayLanes {
   alignas(64) double ox[kPatchLanes], oy[kPatchLanes], oz[kPatchLanes];
   alignas(64) double dx[kPatchLanes], dy[kPatchLanes], dz[kPatchLanes];
@@ -57,10 +57,11 @@ struct PatchLaneHits {
   int count[kPatchLanes];
 };
 
-// intersect_bilinear_patch for every lane of `rays` (all kPatchLanes must be set), bit for bit
-// the same hits as one ray at a time. Sets hits.count of every lane; returns whether any is
-// not 0.
+// intersect_bilinear_patch for the lanes [0, lanes) of `rays` (1 <= lanes <= kPatchLanes), bit
+// for bit the same hits as one ray at a time. The lanes are tested in groups of the CPU's SIMD
+// width, so the lanes from `lanes` to the end of its group must be set too (to any ray). Sets
+// hits.count of those lanes; returns whether any is not 0.
 bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLanes& rays,
-                                    PatchLaneHits& hits);
+                                    int lanes, PatchLaneHits& hits);
 
 }  // namespace impasto

@@ -44,7 +44,7 @@ class MotionRenderer {
   // Tiles are rendered in blocks of kBlockWidth x kBlockHeight pixels, whose rays go through
   // the TAOs in packets of neighbouring rays: one ray per pixel of the block, or the sub-pixel
   // rays of a few of its pixels.
-  static constexpr int kBlockWidth = 4, kBlockHeight = 2;
+  static constexpr int kBlockWidth = 4, kBlockHeight = 4;
   static_assert(kBlockWidth * kBlockHeight == TaoIntersector::kPacketRays);
 
   // `window` is the part of the full frame to render; empty = the whole frame. Throws

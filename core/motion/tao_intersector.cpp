@@ -49,6 +49,7 @@ struct CollectContext {
   const TimeAggregateObject* tao;
   int chunk_first_sample;  // sample of the chunk scene being traversed (its geometry ID 0)
   RayLane lanes[TaoIntersector::kPacketRays];
+  int ray_count;             // rays of the packet: lanes [0, ray_count)
   PatchRayLanes patch_rays;  // the same rays, lane by lane, for the patch test
 };
 static_assert(TaoIntersector::kPacketRays == kPatchLanes);
@@ -136,7 +137,7 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
       static_cast<const PatchChunk*>(args->geometryUserPtr)->first_interval + local_interval;
   const BilinearPatch patch = edge_patch(tao, interval, edge);
   PatchLaneHits found;
-  if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, found)) return;
+  if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, c->ray_count, found)) return;
   const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
   for (unsigned lane = 0; lane < args->N; ++lane) {
     const RayLane& l = c->lanes[lane];
@@ -267,10 +268,10 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
   if (count < 1 || count > kPacketRays)
     throw std::invalid_argument("TaoIntersector::intersect_packet: 1 to " +
                                 std::to_string(kPacketRays) + " rays, not " + std::to_string(count));
-  CollectContext c{{}, &tao_, 0, {}, {}};
+  CollectContext c{{}, &tao_, 0, {}, count, {}};
   rtcInitIntersectContext(&c.context);
   size_t first_hit[kPacketRays] = {};
-  alignas(32) int valid[kPacketRays] = {};
+  alignas(64) int valid[kPacketRays] = {};
   int first_chunk = std::numeric_limits<int>::max(), last_chunk = -1;
   for (int i = 0; i < count; ++i) {
     const TaoRay& ray = rays[i];
@@ -284,7 +285,7 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     first_chunk = std::min(first_chunk, first_interval / kChunkSamples);
     last_chunk = std::max(last_chunk, (last_interval + 1) / kChunkSamples);
   }
-  // The patch test computes every lane: those past `count` repeat the last ray.
+  // The patch test computes whole SIMD groups of lanes: those past `count` repeat the last ray.
   for (int i = 0; i < count; ++i) {
     const PatchRay patch_ray(rays[i].origin, rays[i].direction);
     for (int lane = i; lane < (i + 1 < count ? i + 1 : kPacketRays); ++lane)
@@ -312,7 +313,7 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     }
   } else {
     c.context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // rays of neighbouring pixels
-    RTCRayHit8 packet;
+    RTCRayHit16 packet;
     for (int i = 0; i < kPacketRays; ++i) {
       const TaoRay& ray = rays[std::min(i, count - 1)];  // unused lanes are invalid copies
       packet.ray.org_x[i] = float(ray.origin.x);
@@ -332,8 +333,8 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     }
     for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
       c.chunk_first_sample = chunk * kChunkSamples;
-      rtcIntersect8(valid, impl_->triangle_chunks[size_t(chunk)], &c.context, &packet);
-      rtcIntersect8(valid, impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &packet);
+      rtcIntersect16(valid, impl_->triangle_chunks[size_t(chunk)], &c.context, &packet);
+      rtcIntersect16(valid, impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &packet);
     }
   }
   if (sorted)

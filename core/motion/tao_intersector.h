@@ -55,7 +55,7 @@ struct TaoRay {
 
 class TaoIntersector {
  public:
-  static constexpr int kPacketRays = 8;  // rays of one Embree packet (rtcIntersect8)
+  static constexpr int kPacketRays = 16;  // rays of one Embree packet (rtcIntersect16)
 
   // Builds the Embree scene for `tao`, which must outlive the intersector. Throws
   // std::runtime_error when Embree fails.

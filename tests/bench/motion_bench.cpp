@@ -118,7 +118,7 @@ double thread_cpu_seconds() {
 
 // The ray casts alone ("--rays"): the view ray through every pixel center of the frame, every
 // TAO hit over the intervals the scene's effects read (the union of their time ranges), on one
-// thread, in packets of 4x2 pixels as the renderer casts them (`single`: one ray at a
+// thread, in packets of 4x4 pixels as the renderer casts them (`single`: one ray at a
 // time), each ray's hits sorted by distance (which the renderer leaves to
 // build_trace_segments). Prints NAME_rays_cpu_s (or NAME_single_rays_cpu_s; thread CPU seconds, scene build
 // excluded), NAME_hits and NAME_rays_tao_mib (the TAO and its Embree scenes); with

@@ -579,7 +579,7 @@ TEST(MotionRenderer, SubPixelRaysAverageCoverage) {
   EXPECT_FLOAT_EQ(shifted.combined().at(20, 15).a, 0.5f);
 }
 
-// render() traces blocks of 4 x 2 pixels (or two pixels' sub-pixel rays) as ray packets;
+// render() traces blocks of 4 x 4 pixels (or four pixels' sub-pixel rays) as ray packets;
 // render_pixel traces one pixel's rays alone. Both give the same pixels, bit for bit, also
 // in the partial blocks at the edges of odd-sized tiles and windows, and with speed lines,
 // which only some pixels trace (TaoIntersector's packet test checks rays with different
@@ -651,7 +651,7 @@ TEST(MotionRenderer, TraceFragmentsOfAPacketAreThoseOfEachPixelAlone) {
       std::vector<TraceFragment> packet[TaoIntersector::kPacketRays];
       std::vector<TraceFragment>* out[TaoIntersector::kPacketRays];
       for (int i = 0; i < count; ++i) {
-        pixels[i] = Vec2(4.0 * count + i + 0.5, y + 0.5);
+        pixels[i] = Vec2(count + i + 0.5, y + 0.5);
         out[i] = &packet[i];
       }
       renderer.trace_fragments(pixels, count, out);
@@ -676,9 +676,10 @@ TEST(MotionRenderer, TraceFragmentsOfAPacketAreThoseOfEachPixelAlone) {
       }
     }
   EXPECT_GT(fragments, 500u);
-  Vec2 nine[9];
-  std::vector<TraceFragment>* none[9] = {};
-  EXPECT_THROW(renderer.trace_fragments(nine, 9, none), std::invalid_argument);
+  constexpr int kTooMany = TaoIntersector::kPacketRays + 1;
+  Vec2 too_many[kTooMany];
+  std::vector<TraceFragment>* none[kTooMany] = {};
+  EXPECT_THROW(renderer.trace_fragments(too_many, kTooMany, none), std::invalid_argument);
 }
 
 TEST(MotionRenderer, ReportsProgressAndCancels) {

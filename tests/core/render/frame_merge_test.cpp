@@ -154,7 +154,7 @@ TEST(FrameMerge, MergedFrameShowsThePaintingInFrontAndTheMotionBehind) {
   EXPECT_THROW(MergedFrameRenderer(motion, DeepImage(), settings), std::invalid_argument);
 }
 
-// The merged frame traces blocks of 4 x 2 pixels as ray packets; each pixel must be what its
+// The merged frame traces blocks of 4 x 4 pixels as ray packets; each pixel must be what its
 // sub-pixel rays give one at a time (MotionRenderer::coverage_fragments of one pixel), plus the
 // added fragments, merged with its stroke samples: bit for bit, also in the partial blocks of
 // odd-sized tiles and of a window that starts at odd coordinates.
