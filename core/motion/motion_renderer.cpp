@@ -43,6 +43,11 @@ struct RayWorkspace {
   std::vector<TraceFragment> fragments;
   size_t fragment_count = 0;
   std::vector<CoverageFragment> emitted;
+  // Per hit of the object being evaluated (collect_fragments): the first of its segments that
+  // ends there, and the trace point there once evaluated.
+  std::vector<int> hit_segment;
+  std::vector<uint8_t> hit_evaluated;
+  std::vector<TracePoint> hit_points;
 };
 }  // namespace
 
@@ -401,10 +406,13 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
   w.fragment_count = 0;
   w.times.clear();
   w.segments.resize(objects.size());
+  bool any_segment = false;
   for (size_t k = 0; k < objects.size(); ++k) {
     w.segments[k].clear();
     if (!hits[k].empty()) build_trace_segments(*objects[k].tao, hits[k], w.segments[k]);
+    any_segment |= !w.segments[k].empty();
   }
+  if (!any_segment) return;  // no fragments (the ray misses every object, as a rule)
   // Only the time cells where an active effect may read a fragment are resampled: visibility
   // compares the fragments of one cell only, so those of other cells never matter.
   const TimeCellSet* cells = needed.active ? read_cells(objects, time_step, needed, w) : nullptr;
@@ -439,23 +447,51 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
   } else {
     mark_visible_times(w.times);
   }
-  // Surface properties only where an effect will read them. Consecutive fragments of a segment
-  // share their cut: the right end of one is the left end of the next, evaluated once.
+  // Surface properties only where an effect will read them, each point once: a fragment's end
+  // at a hit is the point of that hit (the neighbouring segment of the trace ends there too),
+  // evaluated with the first segment that ends there, so that it does not depend on which
+  // fragments are kept; consecutive fragments of a segment share their cut, the right end of
+  // one being the left end of the next.
   const FragmentTimes* previous = nullptr;  // of the last fragment kept, if evaluated
+  int hits_object = -1;                     // the object whose hits w.hit_points are
   for (size_t i = 0; i < w.times.size(); ++i) {
     const FragmentTimes& t = w.times[i];
     if (needed.active && !((w.readers[i] & 2) || ((w.readers[i] & 1) && t.visible))) continue;
     const TimeAggregateObject& tao = *objects[size_t(t.object)].tao;
-    const TraceSegment& segment = w.segments[size_t(t.object)][size_t(t.segment)];
+    const std::vector<TraceSegment>& segments = w.segments[size_t(t.object)];
+    const TraceSegment& segment = segments[size_t(t.segment)];
     const bool evaluate = t.visible || needed.include_occluded[size_t(t.object)];
     const unsigned fields =
         needed.object_fields ? (*needed.object_fields)[size_t(t.object)] : kAllTraceFields;
-    const bool share = evaluate && previous && previous->object == t.object &&
-                       previous->segment == t.segment && previous->time1 == t.time0 &&
-                       previous->time1 > previous->time0;
     if (w.fragment_count == w.fragments.size()) w.fragments.emplace_back();
-    const TracePoint* shared_left = share ? &w.fragments[w.fragment_count - 1].right : nullptr;
-    make_trace_fragment(tao, segment, t, origin, direction, evaluate, fields, shared_left,
+    const TracePoint* left = nullptr;
+    const TracePoint* right = nullptr;
+    if (evaluate) {
+      if (t.object != hits_object) {
+        hits_object = t.object;
+        const size_t hit_count = hits[size_t(t.object)].size();
+        w.hit_segment.assign(hit_count, -1);
+        w.hit_evaluated.assign(hit_count, 0);
+        if (w.hit_points.size() < hit_count) w.hit_points.resize(hit_count);
+        for (size_t k = segments.size(); k-- > 0;)
+          w.hit_segment[size_t(segments[k].hit0)] = w.hit_segment[size_t(segments[k].hit1)] = int(k);
+      }
+      const auto hit_point = [&](int hit) -> const TracePoint* {
+        if (!w.hit_evaluated[size_t(hit)]) {
+          const TraceSegment& first = segments[size_t(w.hit_segment[size_t(hit)])];
+          evaluate_segment(tao, first, first.hit0 == hit ? first.time0 : first.time1, origin,
+                           direction, fields, w.hit_points[size_t(hit)]);
+          w.hit_evaluated[size_t(hit)] = 1;
+        }
+        return &w.hit_points[size_t(hit)];
+      };
+      if (t.time0 == segment.time0) left = hit_point(segment.hit0);
+      else if (previous && previous->object == t.object && previous->segment == t.segment &&
+               previous->time1 == t.time0)
+        left = &w.fragments[w.fragment_count - 1].right;
+      if (t.time1 == segment.time1) right = hit_point(segment.hit1);
+    }
+    make_trace_fragment(tao, segment, t, origin, direction, evaluate, fields, left, right,
                         w.fragments[w.fragment_count++]);
     previous = evaluate ? &t : nullptr;
   }

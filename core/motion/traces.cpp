@@ -25,6 +25,15 @@ Vec3 hit_barycentric(const TimeAggregateObject& tao, const TaoHit& hit, int f) {
   return w;
 }
 
+// (time - begin) / (end - begin) clamped to [0, 1], for begin < end. At the ends, where it is
+// exactly 0 and 1 (end points of segments and sample times, which most trace points are), the
+// division is skipped.
+double fraction_of(double time, double begin, double end) {
+  if (time == begin) return 0.0;
+  if (time == end) return 1.0;
+  return std::clamp((time - begin) / (end - begin), 0.0, 1.0);
+}
+
 int find_root(int* parent, int i) {
   while (parent[i] != i) {
     parent[i] = parent[parent[i]];
@@ -114,20 +123,29 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
   for (size_t h = 0; h < hits.size(); ++h) {
     const TaoHit& hit = hits[h];
     const uint64_t step = uint64_t(hit.step) << tve_shift;
-    if (!hit.on_patch) {
-      // The triangle at sample i closes TVE i-1 and opens TVE i.
-      const uint64_t key = step | (uint64_t(hit.primitive) << hit_bits) | h;
-      if (count + 2 > s.keys.size()) s.keys.resize(2 * s.keys.size() + 2);
-      if (hit.step - 1 >= 0) s.keys[count++] = key - (uint64_t(1) << tve_shift);
-      if (hit.step <= last_interval) s.keys[count++] = key;
-    } else {
-      const int begin = edge_start[size_t(hit.primitive)];
-      const int end = edge_start[size_t(hit.primitive) + 1];
-      if (count + size_t(end - begin) > s.keys.size())
+    // Triangle and patch hits come mixed in no pattern a branch predictor could learn: both
+    // keys of either kind are computed, and the right ones kept (the compiler selects without
+    // branching). The triangle at sample i closes TVE i-1 and opens TVE i; a patch hit on an
+    // edge of two triangles lies on both of their TVEs. (A triangle hit reads the triangles of
+    // edge 0 without using them: any mesh has three.)
+    const size_t edge = hit.on_patch ? size_t(hit.primitive) : 0;
+    const int begin = edge_start[edge];
+    if (hit.on_patch && edge_start[edge + 1] - begin != 2) {
+      // An open or non-manifold edge: one TVE per triangle of the edge.
+      const int end = edge_start[edge + 1];
+      if (count + size_t(end - begin) + 2 * (hits.size() - h) > s.keys.size())
         s.keys.resize(2 * s.keys.size() + size_t(end - begin));
       for (int k = begin; k < end; ++k)
         s.keys[count++] = step | (uint64_t(edge_triangles[size_t(k)]) << hit_bits) | h;
+      continue;
     }
+    const uint64_t triangle_key = step | (uint64_t(hit.primitive) << hit_bits) | h;
+    const uint64_t patch_key0 = step | (uint64_t(edge_triangles[size_t(begin)]) << hit_bits) | h;
+    const uint64_t patch_key1 = step | (uint64_t(edge_triangles[size_t(begin) + 1]) << hit_bits) | h;
+    s.keys[count] = hit.on_patch ? patch_key0 : triangle_key - (uint64_t(1) << tve_shift);
+    count += size_t(hit.on_patch || hit.step >= 1);
+    s.keys[count] = hit.on_patch ? patch_key1 : triangle_key;
+    count += size_t(hit.on_patch || hit.step <= last_interval);
   }
   s.keys.resize(count);
   // Keys are written in hit order, so the hit bits need no sorting pass.
@@ -165,6 +183,8 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
     seg.depth0 = a.distance, seg.depth1 = b.distance;
     seg.barycentric0 = hit_barycentric(tao, a, triangle);
     seg.barycentric1 = hit_barycentric(tao, b, triangle);
+    seg.hit0 = swap ? hit1 : hit0;
+    seg.hit1 = swap ? hit0 : hit1;
     seg.component = hit0;  // replaced by the component number below
     unite(parent, hit0, hit1);
   };
@@ -261,16 +281,14 @@ TracePoint interpolate(const TraceFragment& f, double time) {
   return p;
 }
 
-namespace {
-// evaluate_segment written to `p` (every member), without a temporary to copy.
-void evaluate_into(const TimeAggregateObject& tao, const TraceSegment& s, double time,
-                   const Vec3& origin, const Vec3& direction, unsigned fields, TracePoint& p) {
+void evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& s, double time,
+                      const Vec3& origin, const Vec3& direction, unsigned fields, TracePoint& p) {
   const double span = s.time1 - s.time0;
-  const double x = span > 0.0 ? std::clamp((time - s.time0) / span, 0.0, 1.0) : 0.5;
+  const double x = span > 0.0 ? fraction_of(time, s.time0, s.time1) : 0.5;
   const Vec3 w = s.barycentric0 + x * (s.barycentric1 - s.barycentric0);
   const auto& t = tao.triangles()[size_t(s.triangle)];
-  const double t_i = tao.times()[size_t(s.interval)], t_next = tao.times()[size_t(s.interval) + 1];
-  const double r = std::clamp((time - t_i) / (t_next - t_i), 0.0, 1.0);
+  const double r = fraction_of(time, tao.times()[size_t(s.interval)],
+                               tao.times()[size_t(s.interval) + 1]);
   p.time = span > 0.0 ? time : s.time0;
   p.depth = s.depth0 + x * (s.depth1 - s.depth0);
   p.position = origin + p.depth * direction;
@@ -295,6 +313,7 @@ void evaluate_into(const TimeAggregateObject& tao, const TraceSegment& s, double
   p.normal = length > 0.0 ? n / length : Vec3(0.0, 0.0, 1.0);
 }
 
+namespace {
 // Time and depth only, the other members at their defaults: what visibility needs.
 void set_time_and_depth(double time, double depth, TracePoint& p) {
   p.time = time;
@@ -310,7 +329,7 @@ void set_time_and_depth(double time, double depth, TracePoint& p) {
 TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& s, double time,
                             const Vec3& origin, const Vec3& direction, unsigned fields) {
   TracePoint p;
-  evaluate_into(tao, s, time, origin, direction, fields, p);
+  evaluate_segment(tao, s, time, origin, direction, fields, p);
   return p;
 }
 
@@ -358,8 +377,7 @@ void resample_trace_times(const std::vector<TraceSegment>& segments, double time
     if (first_cell > last_cell) continue;
     // The depth at `time` in [time0, time1], linear along the segment.
     const auto depth_at = [&](double time) {
-      const double x = std::clamp((time - s.time0) / span, 0.0, 1.0);
-      return s.depth0 + x * (s.depth1 - s.depth0);
+      return s.depth0 + fraction_of(time, s.time0, s.time1) * (s.depth1 - s.depth0);
     };
     // Each cut is computed once, so neighbours share it (the depth at a cut only when a
     // fragment ends or begins there).
@@ -394,13 +412,15 @@ TraceFragment make_trace_fragment(const TimeAggregateObject& tao, const TraceSeg
                                   const FragmentTimes& times, const Vec3& origin,
                                   const Vec3& direction, bool evaluate) {
   TraceFragment f;
-  make_trace_fragment(tao, segment, times, origin, direction, evaluate, kAllTraceFields, nullptr, f);
+  make_trace_fragment(tao, segment, times, origin, direction, evaluate, kAllTraceFields, nullptr,
+                      nullptr, f);
   return f;
 }
 
 void make_trace_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
                          const FragmentTimes& times, const Vec3& origin, const Vec3& direction,
-                         bool evaluate, unsigned fields, const TracePoint* left, TraceFragment& f) {
+                         bool evaluate, unsigned fields, const TracePoint* left,
+                         const TracePoint* right, TraceFragment& f) {
   f.object = times.object;
   f.component = segment.component;
   f.triangle = segment.triangle;
@@ -413,13 +433,14 @@ void make_trace_fragment(const TimeAggregateObject& tao, const TraceSegment& seg
     return;
   }
   if (left) f.left = *left;
-  else evaluate_into(tao, segment, times.time0, origin, direction, fields, f.left);
+  else evaluate_segment(tao, segment, times.time0, origin, direction, fields, f.left);
   if (times.time1 == times.time0) {
     f.right = f.left;
     f.center = f.left;
     return;
   }
-  evaluate_into(tao, segment, times.time1, origin, direction, fields, f.right);
+  if (right) f.right = *right;
+  else evaluate_segment(tao, segment, times.time1, origin, direction, fields, f.right);
   if (fields & kTraceCenter) f.center = interpolate(f, times.center_time);
   else set_time_and_depth(times.center_time, times.center_depth, f.center);
 }

@@ -23,6 +23,9 @@ struct TraceSegment {
   double time0 = 0.0, time1 = 0.0;
   double depth0 = 0.0, depth1 = 0.0;
   Vec3 barycentric0{0.0}, barycentric1{0.0};
+  // The end points' indices in the hits given to build_trace_segments (time0's, time1's). The
+  // neighbouring segments of a trace end at the same hits.
+  int hit0 = -1, hit1 = -1;
 };
 
 // §5.3.3: assigns every hit to the TVEs whose boundary it lies on (a triangle hit at sample i
@@ -148,12 +151,14 @@ TraceFragment make_trace_fragment(const TimeAggregateObject& tao, const TraceSeg
                                   const FragmentTimes& times, const Vec3& origin,
                                   const Vec3& direction, bool evaluate = true);
 // The same, written to `fragment`, with only `fields` (TraceField bits) of its points computed.
-// `left`, if not null, is evaluate_segment(segment, times.time0, fields) already computed (the
-// right end of the previous fragment of the same segment), copied instead of evaluated again.
+// `left` and `right`, if not null, are the trace points at times.time0 and times.time1 already
+// computed (with these fields), copied instead of evaluated again: the right end of the previous
+// fragment of the same segment, or the point of a hit that ends the segment, which the
+// neighbouring segment ends at too.
 void make_trace_fragment(const TimeAggregateObject& tao, const TraceSegment& segment,
                          const FragmentTimes& times, const Vec3& origin, const Vec3& direction,
                          bool evaluate, unsigned fields, const TracePoint* left,
-                         TraceFragment& fragment);
+                         const TracePoint* right, TraceFragment& fragment);
 
 // Linear interpolation of a fragment's end points at `time` (clamped to the fragment); the
 // normal is renormalised. The thesis's INTERPOLATE.
@@ -164,6 +169,10 @@ TracePoint interpolate(const TraceFragment& fragment, double time);
 TracePoint evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& segment,
                             double time, const Vec3& origin, const Vec3& direction,
                             unsigned fields = kAllTraceFields);
+// The same, written to `point` (every member).
+void evaluate_segment(const TimeAggregateObject& tao, const TraceSegment& segment, double time,
+                      const Vec3& origin, const Vec3& direction, unsigned fields,
+                      TracePoint& point);
 
 // §5.3.4: cuts every segment at the multiples of `time_step` (> 0; segment_cells) and appends
 // one fragment per piece to `fragments`, tagged with `object`. A segment of zero duration gives

@@ -626,6 +626,51 @@ TEST(MotionRenderer, PacketsOfNeighbouringPixelsGiveThePixelsOfEachAlone) {
   }
 }
 
+// Where two fragments of a trace meet at a hit (the exit from one TVE is the entry into the
+// next), they hold one and the same point: the trace is continuous, bit for bit, though the two
+// TVEs interpolate over different triangles or samples (a hit at a sample time ends one
+// interval at r = 1 and starts the next at r = 0, which round differently).
+TEST(MotionRenderer, FragmentsMeetingAtAHitShareItsPoint) {
+  const Camera camera = test::camera_at({0, 0, 6}, 40, 30);
+  MotionObject object;
+  const test::MeshData mesh = test::uv_sphere(6, 8, 0.7);
+  object.tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 13),
+                                   [](const Vec3& p, double t) {
+                                     return test::rotate_z(test::rotate_y(p, 3.0 * t), 2.0 * t) +
+                                            Vec3(-1.5 + 3.0 * t, 0.2, 0);
+                                   });
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.0;
+  blur.time_end = 1.0;
+  blur.weights = {1.0, 1.0};
+  blur.include_occluded = true;  // every fragment evaluated
+  object.effects = {blur};
+  MotionRenderer renderer(camera, {object}, {});
+  renderer.prepare();
+  size_t meetings = 0;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) {
+      const std::vector<TraceFragment> fragments = renderer.trace_fragments(Vec2(x + 0.5, y + 0.5));
+      for (const TraceFragment& a : fragments)
+        for (const TraceFragment& b : fragments) {
+          // The same time at (nearly) the same depth: the same hit (triangle hits at one sample
+          // time share that time, at other depths).
+          if (&a == &b || a.right.time != b.left.time ||
+              !(std::abs(a.right.depth - b.left.depth) < 1e-9))
+            continue;
+          ++meetings;
+          ASSERT_EQ(a.right.depth, b.left.depth);
+          ASSERT_EQ(a.right.position, b.left.position);
+          ASSERT_EQ(a.right.normal, b.left.normal);
+          ASSERT_EQ(a.right.uv, b.left.uv);
+          ASSERT_EQ(a.right.motion, b.left.motion);
+          ASSERT_EQ(a.right.reference, b.left.reference);
+        }
+    }
+  EXPECT_GT(meetings, 2000u);
+}
+
 // The trace fragments of a packet of pixels (what Python effects read, a row of a block at a
 // time) are those of each pixel traced alone, field for field.
 TEST(MotionRenderer, TraceFragmentsOfAPacketAreThoseOfEachPixelAlone) {
