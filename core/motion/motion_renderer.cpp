@@ -28,6 +28,15 @@ std::pair<int, int> intervals_covering(const TimeAggregateObject& tao, double be
           tao.interval_at(std::min(end, tao.time_end()))};
 }
 
+// What collect_fragments reads of an active effect: its time range (effect_time_range), the
+// triangles it reads (one byte per triangle, or null for all) and the bits it sets in
+// RayWorkspace::readers.
+struct ActiveEffect {
+  double begin, end;
+  const uint8_t* triangles;
+  uint8_t readers;
+};
+
 // The per-thread buffers of one ray.
 struct RayWorkspace {
   std::vector<std::vector<TraceSegment>> segments;  // per object
@@ -35,6 +44,9 @@ struct RayWorkspace {
   // Per entry of `times`: bit 0 set when an active effect reads it if it is visible, bit 1
   // when one reads it even hidden (include_occluded).
   std::vector<uint8_t> readers;
+  // The active effects of all objects, object k's at [object_effects[k], object_effects[k + 1]).
+  std::vector<ActiveEffect> active_effects;
+  std::vector<size_t> object_effects;
   std::vector<uint8_t> cell_keep;  // the time cells some active effect reads (read_cells)
   TimeCellSet cells;
   std::vector<std::pair<double, double>> ranges;  // read_cells: the active effects' times
@@ -423,23 +435,35 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
   // time range, speed lines only those on triangles near their seeds); visibility is needed for
   // those only, though every fragment may hide one.
   if (needed.active) {
-    w.readers.assign(w.times.size(), 0);
-    size_t first_effect = 0;  // flat index of the current object's first effect
-    int object = 0;
+    // The active effects of each object, as what the test below reads of them.
+    w.active_effects.clear();
+    w.object_effects.assign(1, 0);
+    for (size_t k = 0, flat = 0; k < objects.size(); ++k) {
+      for (const MotionEffect& e : objects[k].effects) {
+        if (needed.active[flat]) {
+          const std::vector<uint8_t>& triangles = (*needed.effect_triangles)[flat];
+          w.active_effects.push_back({(*needed.effect_ranges)[flat].first,
+                                      (*needed.effect_ranges)[flat].second,
+                                      triangles.empty() ? nullptr : triangles.data(),
+                                      uint8_t(e.include_occluded ? 3 : 1)});
+        }
+        ++flat;
+      }
+      w.object_effects.push_back(w.active_effects.size());
+    }
+    w.readers.resize(w.times.size());
     for (size_t i = 0; i < w.times.size(); ++i) {
       const FragmentTimes& t = w.times[i];
-      for (; object < t.object; ++object) first_effect += objects[size_t(object)].effects.size();
-      const std::vector<MotionEffect>& effects = objects[size_t(t.object)].effects;
-      const int triangle = w.segments[size_t(t.object)][size_t(t.segment)].triangle;
+      const size_t first = w.object_effects[size_t(t.object)];
+      const size_t last = w.object_effects[size_t(t.object) + 1];
       uint8_t readers = 0;
-      for (size_t e = 0; e < effects.size(); ++e) {
-        const size_t flat = first_effect + e;
-        if (!needed.active[flat]) continue;
-        const auto [begin, end] = (*needed.effect_ranges)[flat];
-        if (t.time1 < begin || t.time0 > end) continue;
-        const std::vector<uint8_t>& triangles = (*needed.effect_triangles)[flat];
-        if (!triangles.empty() && triangles[size_t(triangle)] == 0) continue;
-        readers |= effects[e].include_occluded ? 3 : 1;
+      for (size_t e = first; e < last; ++e) {  // without branches: they would mispredict
+        const ActiveEffect& a = w.active_effects[e];
+        const bool overlaps = !(t.time1 < a.begin) & !(t.time0 > a.end);
+        const bool on_triangle =
+            !a.triangles ||
+            a.triangles[size_t(w.segments[size_t(t.object)][size_t(t.segment)].triangle)] != 0;
+        readers |= overlaps && on_triangle ? a.readers : 0;
       }
       w.readers[i] = readers;
     }
