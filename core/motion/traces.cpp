@@ -126,8 +126,9 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
     // Triangle and patch hits come mixed in no pattern a branch predictor could learn: both
     // keys of either kind are computed, and the right ones kept (the compiler selects without
     // branching). The triangle at sample i closes TVE i-1 and opens TVE i; a patch hit on an
-    // edge of two triangles lies on both of their TVEs. (A triangle hit reads the triangles of
-    // edge 0 without using them: any mesh has three.)
+    // edge of two triangles lies on both of their TVEs. (A triangle hit reads the first two
+    // entries of edge_triangles without using them: there are three or more, one per corner
+    // of each triangle.)
     const size_t edge = hit.on_patch ? size_t(hit.primitive) : 0;
     const int begin = edge_start[edge];
     if (hit.on_patch && edge_start[edge + 1] - begin != 2) {
