@@ -2,6 +2,8 @@
 
 #include <tbb/scalable_allocator.h>
 
+#include <sys/mman.h>
+
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -10,6 +12,8 @@
 namespace impasto {
 
 namespace {
+
+constexpr size_t kHugePage = size_t(2) << 20;
 
 // Large blocks: the free ones by capacity, and the capacity of each one in use (a reused
 // block may be larger than the request that got it, and deallocation only knows the request).
@@ -23,6 +27,23 @@ struct FrameBlockCache {
 FrameBlockCache& cache() {
   static FrameBlockCache* instance = new FrameBlockCache;  // never destroyed: usable at exit
   return *instance;
+}
+
+// A new block from the system. Blocks of a huge page or more are aligned to huge pages and
+// advised to use them (Linux's transparent huge pages, where enabled for madvise): first
+// touching a fresh block then faults in one 2 MiB page at a time instead of 512 small ones,
+// which on a virtual machine made the first-touch faults of a frame's images cost 5 % of a
+// small motion frame.
+void* fresh_block(size_t bytes) {
+  if (bytes < kHugePage) {
+    void* block = std::aligned_alloc(16, (bytes + 15) / 16 * 16);
+    if (block == nullptr) throw std::bad_alloc();
+    return block;
+  }
+  void* block = std::aligned_alloc(kHugePage, (bytes + kHugePage - 1) / kHugePage * kHugePage);
+  if (block == nullptr) throw std::bad_alloc();
+  madvise(block, bytes, MADV_HUGEPAGE);  // advice only: without huge pages the block still works
+  return block;
 }
 
 }  // namespace
@@ -45,8 +66,7 @@ void* allocate_frame_block(size_t bytes) {
       return block;
     }
   }
-  void* block = std::aligned_alloc(16, (bytes + 15) / 16 * 16);
-  if (block == nullptr) throw std::bad_alloc();
+  void* block = fresh_block(bytes);
   std::lock_guard<std::mutex> lock(c.mutex);
   c.capacity_in_use.emplace(block, bytes);
   return block;
