@@ -50,6 +50,9 @@ struct CollectContext {
   int chunk_first_sample;  // sample of the chunk scene being traversed (its geometry ID 0)
   RayLane lanes[TaoIntersector::kPacketRays];
   int ray_count;             // rays of the packet: lanes [0, ray_count)
+  // The union of the lanes' [first_sample, last_sample]: a patch of an interval outside
+  // [first_sample, last_sample - 1] is tested for no lane.
+  int first_sample, last_sample;
   PatchRayLanes patch_rays;  // the same rays, lane by lane, for the patch test
 };
 static_assert(TaoIntersector::kPacketRays == kPatchLanes);
@@ -135,6 +138,7 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   const int edge = int(args->primID) - local_interval * edges;
   const int interval =
       static_cast<const PatchChunk*>(args->geometryUserPtr)->first_interval + local_interval;
+  if (interval < c->first_sample || interval >= c->last_sample) return;
   const BilinearPatch patch = edge_patch(tao, interval, edge);
   PatchLaneHits found;
   if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, c->ray_count, found)) return;
@@ -268,7 +272,7 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
   if (count < 1 || count > kPacketRays)
     throw std::invalid_argument("TaoIntersector::intersect_packet: 1 to " +
                                 std::to_string(kPacketRays) + " rays, not " + std::to_string(count));
-  CollectContext c{{}, &tao_, 0, {}, count, {}};
+  CollectContext c{{}, &tao_, 0, {}, count, std::numeric_limits<int>::max(), -1, {}};
   rtcInitIntersectContext(&c.context);
   size_t first_hit[kPacketRays] = {};
   alignas(64) int valid[kPacketRays] = {};
@@ -282,6 +286,8 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     first_hit[i] = hits[i]->size();
     if (first_interval > last_interval) continue;
     valid[i] = -1;
+    c.first_sample = std::min(c.first_sample, first_interval);
+    c.last_sample = std::max(c.last_sample, last_interval + 1);
     first_chunk = std::min(first_chunk, first_interval / kChunkSamples);
     last_chunk = std::max(last_chunk, (last_interval + 1) / kChunkSamples);
   }

@@ -97,8 +97,10 @@ std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
 
 void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoHit>& hits,
                           std::vector<TraceSegment>& segments) {
-  segments.clear();
-  if (hits.empty()) return;
+  if (hits.empty()) {
+    segments.clear();
+    return;
+  }
   thread_local SegmentScratch scratch;
   SegmentScratch& s = scratch;
   const uint64_t n_f = uint64_t(tao.triangle_count());
@@ -162,8 +164,9 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
   const auto same_distance = [&](const TaoHit& a, const TaoHit& b) {
     return std::abs(a.distance - b.distance) <= 1e-9 * std::max(1.0, std::abs(b.distance));
   };
-  // At most one segment per two keys: the storage is made once (one bulk fill rather than
-  // one per segment) and cut to the segments made at the end.
+  // At most one segment per two keys: the storage is sized once and cut to the segments made
+  // at the end. Every member of a segment is written by add_segment, so the entries kept from
+  // the previous call (not cleared) need no fill; only those beyond them get one.
   segments.resize(keys.size() / 2);
   size_t segment_count = 0;
   // One segment from a consecutive entry / exit pair of a TVE, hits ordered in time.
