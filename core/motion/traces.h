@@ -38,8 +38,8 @@ struct TraceSegment {
 // distance; intersect_packet unsorted may repeat one): the segments do not depend on it.
 std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
                                                const std::vector<TaoHit>& hits);
-// The same, written to `segments` (replacing what it held), so that a caller tracing many rays reuses
-// its storage.
+// The same, written to `segments` (replacing what it held), so that a caller tracing many
+// rays reuses its storage.
 void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoHit>& hits,
                           std::vector<TraceSegment>& segments);
 
