@@ -130,7 +130,11 @@ TraceFragment time_shifted(TraceFragment f, double magnitude) {
 // Algorithm 5: a seed vertex whose reference position lies within line_width of a fragment's
 // path over the reference surface has passed under this pixel. The trace passes the seed over
 // several fragments; each seed emits once per trace component, from the fragment that passes
-// it closest, so that the coverage does not depend on the resampling step.
+// it closest, so that the coverage does not depend on the resampling step. Neither the choice
+// nor the order of the emitted fragments depends on the order of the fragments (which follows
+// the mesh's triangle order): of equally close fragments (two neighbours whose shared end point
+// is nearest to the seed) the earlier in time emits, and the lines are emitted by seed, then
+// time (equal depths composite in emission order).
 void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
                      const SurfaceShader& shader, FragmentSpan fragments,
                      const Vec3& view_direction, std::vector<CoverageFragment>& out) {
@@ -138,6 +142,11 @@ void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
     int seed, component;
     double distance;
     size_t fragment;
+  };
+  // Fragments in an order of their own: by center time, then depth.
+  const auto earlier = [](const TraceFragment& a, const TraceFragment& b) {
+    if (a.center.time != b.center.time) return a.center.time < b.center.time;
+    return a.center.depth < b.center.depth;
   };
   thread_local std::vector<Closest> closest;
   closest.clear();
@@ -159,9 +168,16 @@ void run_speed_lines(const MotionEffect& e, const TimeAggregateObject& tao,
         return c.seed == v && c.component == f.component;
       });
       if (it == closest.end()) closest.push_back({v, f.component, d, k});
-      else if (d < it->distance) *it = {v, f.component, d, k};
+      else if (d < it->distance || (d == it->distance && earlier(f, fragments.first[it->fragment])))
+        *it = {v, f.component, d, k};
     }
   }
+  std::sort(closest.begin(), closest.end(), [&](const Closest& a, const Closest& b) {
+    if (a.seed != b.seed) return a.seed < b.seed;
+    const TraceFragment &fa = fragments.first[a.fragment], &fb = fragments.first[b.fragment];
+    if (earlier(fa, fb) || earlier(fb, fa)) return earlier(fa, fb);
+    return a.distance < b.distance;
+  });
   for (const Closest& c : closest) {
     const TraceFragment& f = fragments.first[c.fragment];
     const double x = c.distance / e.line_width;

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace impasto {
@@ -464,6 +466,45 @@ TEST(MotionRenderer, SkippingPixelsAndFragmentsNoEffectReadsChangesNoPixel) {
   EXPECT_GT(emitted[0], 300);  // instant render
   EXPECT_GT(emitted[1], 20);   // speed lines
   EXPECT_GT(emitted[2], 300);  // blur
+}
+
+TEST(MotionRenderer, SpeedLinesDoNotDependOnTheTriangleOrder) {
+  // The same mesh with its triangles listed in another order (as Blender gives a mesh built
+  // twice by the same script) renders the same speed lines, bit for bit. A seed whose nearest
+  // trace point is the end point two neighbouring fragments share lies equally close to both,
+  // and several seeds emit at the same fragment's depth.
+  const Camera camera = test::camera_at({0, 0, 6}, 96, 72);
+  const test::MeshData ball = test::uv_sphere(12, 18, 0.8);
+  test::MeshData reordered = ball;
+  std::reverse(reordered.triangles.begin(), reordered.triangles.end());
+  std::rotate(reordered.triangles.begin(), reordered.triangles.begin() + 7, reordered.triangles.end());
+  const auto motion = [](const Vec3& p, double t) {
+    return test::rotate_y(test::rotate_z(p, 1.5 * t), 4.0 * t) + Vec3(-1.8 + 3.0 * t, 0.2 * t, 0.0);
+  };
+  MotionEffect lines;
+  lines.kind = MotionEffectKind::SpeedLines;
+  lines.time = 0.9;
+  lines.time_end = 0.9;
+  for (int v = 1; v < int(ball.vertices.size()) - 1; v += 3) lines.seed_vertices.push_back(v);
+  lines.line_width = 0.05;
+  lines.line_length = 0.9;
+  const auto render = [&](const test::MeshData& mesh) {
+    MotionObject object;
+    object.tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 61), motion);
+    object.shader = lit_shader();
+    object.effects = {lines};
+    MotionRenderer renderer(camera, {object}, {});
+    renderer.render();
+    return renderer.combined();
+  };
+  const ImageRGBA listed = render(ball), shuffled = render(reordered);
+  int covered = 0, differing = 0;
+  for (size_t i = 0; i < listed.pixel_count(); ++i) {
+    covered += listed.data()[i].a > 0.0f;
+    differing += std::memcmp(&listed.data()[i], &shuffled.data()[i], sizeof(Vec4f)) != 0;
+  }
+  EXPECT_GT(covered, 200);
+  EXPECT_EQ(differing, 0);
 }
 
 TEST(MotionRenderer, ResamplingOnlyTheCellsAndFieldsEffectsReadChangesNoPixel) {
