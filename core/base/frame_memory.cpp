@@ -31,9 +31,9 @@ FrameBlockCache& cache() {
 
 // A new block from the system. Blocks of a huge page or more are aligned to huge pages and
 // advised to use them (Linux's transparent huge pages, where enabled for madvise): first
-// touching a fresh block then faults in one 2 MiB page at a time instead of 512 small ones,
-// which on a virtual machine made the first-touch faults of a frame's images cost 5 % of a
-// small motion frame.
+// touching a fresh block then faults in one 2 MiB page at a time instead of 512 small ones.
+// On a virtual machine the small faults of a frame's images cost 5 % of a small motion frame,
+// the first of a process (later frames reuse the cached blocks).
 void* fresh_block(size_t bytes) {
   if (bytes < kHugePage) {
     void* block = std::aligned_alloc(16, (bytes + 15) / 16 * 16);
