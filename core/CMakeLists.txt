@@ -5,6 +5,7 @@ set(impasto_motion_sources
   motion/time_aggregate_object.cpp
   motion/adaptive_sampling.cpp
   motion/bilinear_patch.cpp
+  motion/back_faces.cpp
   motion/tao_intersector.cpp
   motion/traces.cpp
   motion/motion_shading.cpp

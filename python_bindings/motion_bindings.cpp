@@ -163,18 +163,22 @@ void bind_motion(py::module_& m) {
 
   py::class_<MotionRenderSettings>(m, "MotionRenderSettings", "How a motion frame is rendered.")
       .def(py::init([](double trace_time_step, int rays_per_pixel, int tile_size,
-                       std::array<float, 4> background) {
+                       std::array<float, 4> background, bool skip_hidden_back_faces) {
              MotionRenderSettings s;
              s.trace_time_step = trace_time_step;
              s.rays_per_pixel = rays_per_pixel;
              s.tile_size = tile_size;
              s.background = Vec4f(background[0], background[1], background[2], background[3]);
+             s.skip_hidden_back_faces = skip_hidden_back_faces;
              return s;
            }),
            py::arg("trace_time_step") = 0.0, py::arg("rays_per_pixel") = 1,
            py::arg("tile_size") = 32, py::arg("background") = std::array<float, 4>{0, 0, 0, 0},
+           py::arg("skip_hidden_back_faces") = true,
            "trace_time_step: dt of 5.3.4 (0 = smallest mean sample spacing of the TAOs); "
-           "rays_per_pixel: 1, 4, 9, ... stratified sub-pixel rays.");
+           "rays_per_pixel: 1, 4, 9, ... stratified sub-pixel rays; skip_hidden_back_faces: "
+           "leave out the back faces of closed meshes whose effects read only visible fragments.")
+      .def_readonly("skip_hidden_back_faces", &MotionRenderSettings::skip_hidden_back_faces);
 
   py::class_<MotionRenderer>(m, "MotionRenderer", "One frame of stylized motion, in tiles.")
       .def(py::init([](const Camera& camera, std::vector<MotionObject> objects,

@@ -35,6 +35,11 @@ struct MotionRenderSettings {
   int rays_per_pixel = 1;  // a square (1, 4, 9, ...): stratified sub-pixel rays, box filter
   int tile_size = 32;      // pixels
   Vec4f background{0.0f};  // premultiplied RGBA under the effects
+  // Skip the TVEs that face away from a ray (motion/back_faces.h) for objects where that
+  // cannot change a pixel: closed meshes (solid_orientation), lying beyond the
+  // camera's near clip, whose effects read neither hidden fragments (include_occluded) nor
+  // the connectivity of traces (speed lines). Off: every TVE is traced.
+  bool skip_hidden_back_faces = true;
 };
 
 struct MotionPixelNeeds;  // what the effects need at one pixel (motion_renderer.cpp)
@@ -121,6 +126,9 @@ class MotionRenderer {
   std::vector<unsigned> object_fields_;  // per object: the TraceField bits its effects read
   int rays_per_side_ = 1;
   std::vector<std::unique_ptr<TaoIntersector>> intersectors_;
+  // Per object (built by prepare()): TaoRay::skip_back_faces of the frame's rays
+  // (MotionRenderSettings::skip_hidden_back_faces).
+  std::vector<int> skip_back_faces_;
   // Per effect of every object in order (built by prepare()): window-sized bytes, 1 where the
   // effect can emit (speed lines: near the screen paths of the triangles around its seeds), or
   // empty for an effect that may emit anywhere. Other pixels skip the effect and the times only

@@ -1,5 +1,6 @@
 #include "motion/tao_intersector.h"
 
+#include "motion/back_faces.h"
 #include "motion/bilinear_patch.h"
 
 #include <embree3/rtcore.h>
@@ -43,6 +44,28 @@ struct RayLane {
   int first_sample = 0, last_sample = -1;
 };
 
+// Per ray, the TVEs whose facing it last tested (back_facing_throughout), each in the slot of
+// its number (interval * N_F + triangle) modulo kSlots: every TVE is met at each of its hits,
+// as a rule two, and a hit has two TVEs.
+struct FacingCache {
+  static constexpr int kSlots = 32;
+  int64_t tve[kSlots];
+  bool away[kSlots];
+  void clear() { std::fill(tve, tve + kSlots, int64_t(-1)); }
+  // Whether TVE (triangle, interval) faces away from `away_direction` (TaoRay::skip_back_faces
+  // times the ray's direction).
+  bool faces_away(const TimeAggregateObject& tao, int triangle, int interval,
+                  const Vec3& away_direction) {
+    const int64_t key = int64_t(interval) * tao.triangle_count() + triangle;
+    const int slot = int(key % kSlots);
+    if (tve[slot] != key) {
+      tve[slot] = key;
+      away[slot] = back_facing_throughout(tao, triangle, interval, away_direction);
+    }
+    return away[slot];
+  }
+};
+
 // The context of one intersect_packet call: Embree's context first, so the callbacks can cast.
 struct CollectContext {
   RTCIntersectContext context;
@@ -54,6 +77,8 @@ struct CollectContext {
   // [first_sample, last_sample - 1] is tested for no lane.
   int first_sample, last_sample;
   PatchRayLanes patch_rays;  // the same rays, lane by lane, for the patch test
+  // Per lane, of rays that skip back faces (cleared for those): the thread's caches.
+  FacingCache* facing;
 };
 static_assert(TaoIntersector::kPacketRays == kPatchLanes);
 
@@ -101,7 +126,19 @@ void triangle_filter(const RTCFilterFunctionNArguments* args) {
       }
     }
     if (!(distance > l.ray->t_min && distance < l.ray->t_max)) continue;
-    l.hits->push_back({distance, tao.times()[size_t(sample)], sample, triangle, false, u, v});
+    uint8_t back_facing = 0;
+    if (l.ray->skip_back_faces != 0) {  // the TVEs of intervals sample - 1 and sample
+      const Vec3 away = double(l.ray->skip_back_faces) * direction;
+      FacingCache& facing = c->facing[lane];
+      const bool first_away = sample - 1 < l.first_sample ||
+                              facing.faces_away(tao, triangle, sample - 1, away);
+      const bool second_away =
+          sample >= l.last_sample || facing.faces_away(tao, triangle, sample, away);
+      if (first_away && second_away) continue;
+      back_facing = uint8_t(first_away | second_away << 1);
+    }
+    l.hits->push_back(
+        {distance, tao.times()[size_t(sample)], sample, triangle, false, back_facing, u, v});
   }
 }
 
@@ -143,12 +180,25 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   PatchLaneHits found;
   if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, c->ray_count, found)) return;
   const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
+  const int* const edge_triangles = tao.edge_triangles().data() + tao.edge_triangle_start()[size_t(edge)];
+  const bool two_triangles = tao.edge_triangle_start()[size_t(edge) + 1] -
+                                 tao.edge_triangle_start()[size_t(edge)] == 2;
   for (unsigned lane = 0; lane < args->N; ++lane) {
     const RayLane& l = c->lanes[lane];
     if (args->valid[lane] == 0 || interval < l.first_sample || interval >= l.last_sample) continue;
+    if (found.count[lane] == 0) continue;
+    uint8_t back_facing = 0;
+    if (l.ray->skip_back_faces != 0 && two_triangles) {  // the TVEs of the edge's triangles
+      const Vec3 away = double(l.ray->skip_back_faces) * l.ray->direction;
+      FacingCache& facing = c->facing[lane];
+      const bool first_away = facing.faces_away(tao, edge_triangles[0], interval, away);
+      const bool second_away = facing.faces_away(tao, edge_triangles[1], interval, away);
+      if (first_away && second_away) continue;
+      back_facing = uint8_t(first_away | second_away << 1);
+    }
     for (int k = 0; k < found.count[lane]; ++k)
       l.hits->push_back({found.distance[k][lane], t0 + found.r[k][lane] * (t1 - t0),  // Eq. 5.3
-                         interval, edge, true, found.r[k][lane], found.s[k][lane]});
+                         interval, edge, true, back_facing, found.r[k][lane], found.s[k][lane]});
   }
 }
 
@@ -272,7 +322,8 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
   if (count < 1 || count > kPacketRays)
     throw std::invalid_argument("TaoIntersector::intersect_packet: 1 to " +
                                 std::to_string(kPacketRays) + " rays, not " + std::to_string(count));
-  CollectContext c{{}, &tao_, 0, {}, count, std::numeric_limits<int>::max(), -1, {}};
+  thread_local FacingCache facing[kPacketRays];
+  CollectContext c{{}, &tao_, 0, {}, count, std::numeric_limits<int>::max(), -1, {}, facing};
   rtcInitIntersectContext(&c.context);
   size_t first_hit[kPacketRays] = {};
   alignas(64) int valid[kPacketRays] = {};
@@ -283,6 +334,7 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     const int first_interval = std::max(ray.first_interval, 0);
     const int last_interval = std::min(ray.last_interval, tao_.sample_count() - 2);
     c.lanes[i] = {&ray, hits[i], first_interval, last_interval + 1};
+    if (ray.skip_back_faces != 0) c.facing[i].clear();
     first_hit[i] = hits[i]->size();
     if (first_interval > last_interval) continue;
     valid[i] = -1;

@@ -145,10 +145,11 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
     const uint64_t triangle_key = step | (uint64_t(hit.primitive) << hit_bits) | h;
     const uint64_t patch_key0 = step | (uint64_t(edge_triangles[size_t(begin)]) << hit_bits) | h;
     const uint64_t patch_key1 = step | (uint64_t(edge_triangles[size_t(begin) + 1]) << hit_bits) | h;
+    // A TVE that faces away from the ray (TaoHit::back_facing) gets no key, so no segment.
     s.keys[count] = hit.on_patch ? patch_key0 : triangle_key - (uint64_t(1) << tve_shift);
-    count += size_t(hit.on_patch || hit.step >= 1);
+    count += size_t((hit.on_patch || hit.step >= 1) && !(hit.back_facing & 1));
     s.keys[count] = hit.on_patch ? patch_key1 : triangle_key;
-    count += size_t(hit.on_patch || hit.step <= last_interval);
+    count += size_t((hit.on_patch || hit.step <= last_interval) && !(hit.back_facing & 2));
   }
   s.keys.resize(count);
   // Keys are written in hit order, so the hit bits need no sorting pass.

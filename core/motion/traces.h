@@ -35,7 +35,9 @@ struct TraceSegment {
 // into segments. A TVE with an odd number of hits (the ray grazed its boundary) gives none.
 // Segments that share a hit (adjacent TVEs) belong to the same connected component; components
 // are numbered from 0. `hits` are those of one ray, in any order (intersect_all sorts them by
-// distance; intersect_packet unsorted may repeat one): the segments do not depend on it.
+// distance; intersect_packet unsorted may repeat one): the segments do not depend on it. A
+// TVE that a hit marks as facing away (TaoHit::back_facing, for rays that skip back faces)
+// is given no segment.
 std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
                                                const std::vector<TaoHit>& hits);
 // The same, written to `segments` (replacing what it held), so that a caller tracing many

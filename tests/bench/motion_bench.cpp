@@ -35,33 +35,6 @@ Camera camera_looking_down_z(double distance, int width, int height) {
   return Camera::from_blender(p);
 }
 
-// A closed cylinder along z from 0 to `length`: 2 * segments * (stacks + 1) triangles.
-test::MeshData cylinder(int segments, int stacks, double radius, double length) {
-  test::MeshData m;
-  for (int k = 0; k <= stacks; ++k)
-    for (int s = 0; s < segments; ++s) {
-      const double a = 2 * kPi * s / segments;
-      m.vertices.push_back({radius * std::cos(a), radius * std::sin(a), length * k / stacks});
-      m.uvs.push_back({double(s) / segments, double(k) / stacks});
-    }
-  const int bottom = int(m.vertices.size()), top = bottom + 1;
-  m.vertices.push_back({0, 0, 0});
-  m.vertices.push_back({0, 0, length});
-  m.uvs.push_back({0.5, 0.0});
-  m.uvs.push_back({0.5, 1.0});
-  const auto at = [&](int k, int s) { return k * segments + (s % segments); };
-  for (int k = 0; k < stacks; ++k)
-    for (int s = 0; s < segments; ++s) {
-      m.triangles.push_back({at(k, s), at(k, s + 1), at(k + 1, s + 1)});
-      m.triangles.push_back({at(k, s), at(k + 1, s + 1), at(k + 1, s)});
-    }
-  for (int s = 0; s < segments; ++s) {
-    m.triangles.push_back({bottom, at(0, s + 1), at(0, s)});
-    m.triangles.push_back({top, at(stacks, s), at(stacks, s + 1)});
-  }
-  return m;
-}
-
 SurfaceShader shader(const Vec3& color) {
   SurfaceShader s;
   s.base_color = color;
@@ -217,7 +190,7 @@ int main(int argc, char** argv) {
   // Rod: 80 triangles spinning about an axis near its lower end, blur plus a crisp instant.
   Scene rod{camera_looking_down_z(10.0, width, height), {}, {}};
   {
-    const test::MeshData mesh = cylinder(8, 4, 0.15, 3.0);
+    const test::MeshData mesh = test::cylinder(8, 4, 0.15, 3.0);
     rod.object.tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 100),
                                          [](const Vec3& p, double t) {
                                            // Lie along x, lower end near the origin, spin about z.

@@ -193,3 +193,25 @@ def test_border_render_of_motion_equals_the_crop_of_the_full_frame(scene, tmp_pa
     border = render_to(scene, str(tmp_path / "border.exr"))
     assert border.shape == (60, 80, 4)
     np.testing.assert_allclose(border, full[12:72, 40:120], atol=1e-5)
+
+
+def test_skipping_hidden_back_faces_changes_no_pixel_of_a_spinning_cube(scene, tmp_path):
+    add_camera(scene)
+    plain_world(scene, ambient=0.3)
+    bpy.ops.mesh.primitive_cube_add(size=0.8)
+    cube = bpy.context.active_object
+    material = bpy.data.materials.new("Cube")
+    material.use_nodes = True
+    cube.data.materials.append(material)
+    for frame, angle in {1: 0.0, 21: 3.0}.items():
+        cube.rotation_euler = (0.4, angle, 0.2)
+        cube.keyframe_insert("rotation_euler", frame=frame)
+    scene.frame_set(11)
+    add_effect(cube, 'MOTION_BLUR', frame_begin=-10.0, frame_end=10.0)
+    add_effect(cube, 'INSTANT_RENDER')
+    assert scene.impasto_motion.skip_hidden_back_faces  # on by default
+    skipping = render_to(scene, str(tmp_path / "skipping.exr"))
+    scene.impasto_motion.skip_hidden_back_faces = False
+    tracing_all = render_to(scene, str(tmp_path / "all.exr"))
+    assert np.count_nonzero(tracing_all[..., 3] > 0.0) > 1000
+    np.testing.assert_array_equal(skipping, tracing_all)

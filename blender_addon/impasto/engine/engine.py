@@ -185,7 +185,8 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
             camera, [m.core_object for m in motion_objects],
             impasto.MotionRenderSettings(
                 trace_time_step=motion_settings.trace_time_step,
-                rays_per_pixel=rays_per_pixel),
+                rays_per_pixel=rays_per_pixel,
+                skip_hidden_back_faces=motion_settings.skip_hidden_back_faces),
             window=window)
         strokes, deep_samples, write_deep = None, False, False
         started = time.monotonic()

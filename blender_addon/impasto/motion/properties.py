@@ -140,3 +140,8 @@ class IMPASTO_PG_motion_render(bpy.types.PropertyGroup):
         name="Trace Time Step", default=0.0, min=0.0, soft_max=5.0, precision=3,
         description="Frames between two trace fragments (§5.3.4); 0: the smallest mean "
                     "sample spacing of the objects")
+    skip_hidden_back_faces: bpy.props.BoolProperty(
+        name="Skip Hidden Back Faces", default=True,
+        description="Leave out the back faces of closed meshes (a front face always hides "
+                    "them) where no effect reads hidden surfaces or speed lines: about half "
+                    "the work. Turn off for a mesh that passes through itself inside out")

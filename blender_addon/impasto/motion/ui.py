@@ -111,3 +111,4 @@ class IMPASTO_PT_motion_render(bpy.types.Panel):
         settings = context.scene.impasto_motion
         layout.prop(settings, "rays_per_pixel")
         layout.prop(settings, "trace_time_step")
+        layout.prop(settings, "skip_hidden_back_faces")

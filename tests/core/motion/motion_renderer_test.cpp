@@ -468,6 +468,89 @@ TEST(MotionRenderer, SkippingPixelsAndFragmentsNoEffectReadsChangesNoPixel) {
   EXPECT_GT(emitted[2], 300);  // blur
 }
 
+// Renders `objects` with and without skipping back faces: the number of pixels whose colour
+// or depth differ at all, and in `covered` the number the full render covers.
+int pixels_changed_by_skipping_back_faces(const Camera& camera, const std::vector<MotionObject>& objects,
+                                          int& covered) {
+  MotionRenderSettings settings;
+  MotionRenderer skipping(camera, objects, settings);
+  settings.skip_hidden_back_faces = false;
+  MotionRenderer tracing_all(camera, objects, settings);
+  EXPECT_TRUE(skipping.render());
+  EXPECT_TRUE(tracing_all.render());
+  int changed = 0;
+  covered = 0;
+  for (int y = 0; y < camera.height(); ++y)
+    for (int x = 0; x < camera.width(); ++x) {
+      const Vec4f a = skipping.combined().at(x, y), b = tracing_all.combined().at(x, y);
+      changed += std::memcmp(&a, &b, sizeof a) != 0 ||
+                 skipping.depth().at(x, y) != tracing_all.depth().at(x, y);
+      covered += b.a > 0.0f;
+    }
+  return changed;
+}
+
+TEST(MotionRenderer, SkippingHiddenBackFacesChangesOnlyPixelsWhereTheTraceHasAHole) {
+  // The rod of scripts/bench motion (a closed cylinder spinning about an axis near one end,
+  // blur plus an instant render), as built and inside out. A pixel may change only where the
+  // full trace has a hole (a TVE left without a segment when a hit near a sample-time edge is
+  // reported twice, a hair apart: the back face shows through it unless skipped), 8 of the
+  // 921,600 pixels at 1280 x 720 (6 inside out), none at 640 x 360; skipping a face that some
+  // ray sees would change thousands.
+  const Camera camera = test::camera_at({0, 0, 10}, 640, 360);
+  for (bool inside_out : {false, true}) {
+    MotionObject rod;
+    rod.tao = test::sample_motion(test::cylinder(8, 4, 0.15, 3.0), uniform_sample_times(0.0, 1.0, 100),
+                                  [&](const Vec3& p, double t) {
+                                    const Vec3 along_x(p.z - 0.3, p.y, inside_out ? p.x : -p.x);
+                                    return test::rotate_z(along_x, 7.85 * t * t);
+                                  });
+    rod.shader = lit_shader();
+    MotionEffect blur;
+    blur.kind = MotionEffectKind::MotionBlur;
+    blur.time_begin = 0.5;
+    blur.time_end = 1.0;
+    blur.weights = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
+    MotionEffect instant;
+    instant.time = 1.0;
+    rod.effects = {instant, blur};
+    int covered = 0;
+    const int changed = pixels_changed_by_skipping_back_faces(camera, {rod}, covered);
+    EXPECT_GT(covered, camera.width() * camera.height() / 4);
+    EXPECT_LE(changed, covered / 10000) << (inside_out ? "inside out" : "as built");
+  }
+}
+
+TEST(MotionRenderer, BackFacesAreNotSkippedWhereTheyCanShow) {
+  // Where a back face may be the nearest surface, or an effect reads hidden surfaces or the
+  // traces' connectivity, every TVE is traced: the frames are the same bit for bit.
+  const Camera camera = test::camera_at({0, 0, 5}, 64, 48);
+  MotionEffect blur;
+  blur.kind = MotionEffectKind::MotionBlur;
+  blur.time_begin = 0.0;
+  blur.time_end = 1.0;
+  blur.weights = {1.0, 1.0};
+  const auto drifting = [](const Vec3& p, double t) { return p + Vec3(0.3 * t, 0.1 * t, 0); };
+  // The camera inside a closed sphere: every face it sees faces away from it.
+  MotionObject around;
+  around.tao = test::sample_motion(test::uv_sphere(12, 16, 8.0), uniform_sample_times(0.0, 1.0, 20), drifting);
+  around.shader = lit_shader();
+  around.effects = {blur};
+  // A closed sphere whose effect reads its hidden surfaces too.
+  MotionObject seen_through;
+  seen_through.tao = test::sample_motion(test::uv_sphere(12, 16, 1.0), uniform_sample_times(0.0, 1.0, 20), drifting);
+  seen_through.shader = lit_shader();
+  MotionEffect ghost = blur;
+  ghost.include_occluded = true;
+  ghost.opacity = 0.5f;
+  seen_through.effects = {ghost};
+  for (const MotionObject& object : {around, seen_through}) {
+    int covered = 0;
+    EXPECT_EQ(pixels_changed_by_skipping_back_faces(camera, {object}, covered), 0);
+    EXPECT_GT(covered, 200);
+  }
+}
+
 TEST(MotionRenderer, SpeedLinesDoNotDependOnTheTriangleOrder) {
   // The same mesh with its triangles listed in another order (as Blender gives a mesh built
   // twice by the same script) renders the same speed lines, bit for bit. A seed whose nearest

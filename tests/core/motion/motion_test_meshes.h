@@ -78,6 +78,34 @@ inline MeshData box(const Vec3& lo, const Vec3& hi, int n) {
   return m;
 }
 
+// A closed cylinder along z from 0 to `length`, normals outwards: 2 * segments * (stacks + 1)
+// triangles.
+inline MeshData cylinder(int segments, int stacks, double radius, double length) {
+  MeshData m;
+  for (int k = 0; k <= stacks; ++k)
+    for (int s = 0; s < segments; ++s) {
+      const double a = 2 * 3.14159265358979323846 * s / segments;
+      m.vertices.push_back({radius * std::cos(a), radius * std::sin(a), length * k / stacks});
+      m.uvs.push_back({double(s) / segments, double(k) / stacks});
+    }
+  const int bottom = int(m.vertices.size()), top = bottom + 1;
+  m.vertices.push_back({0, 0, 0});
+  m.vertices.push_back({0, 0, length});
+  m.uvs.push_back({0.5, 0.0});
+  m.uvs.push_back({0.5, 1.0});
+  const auto at = [&](int k, int s) { return k * segments + (s % segments); };
+  for (int k = 0; k < stacks; ++k)
+    for (int s = 0; s < segments; ++s) {
+      m.triangles.push_back({at(k, s), at(k, s + 1), at(k + 1, s + 1)});
+      m.triangles.push_back({at(k, s), at(k + 1, s + 1), at(k + 1, s)});
+    }
+  for (int s = 0; s < segments; ++s) {
+    m.triangles.push_back({bottom, at(0, s + 1), at(0, s)});
+    m.triangles.push_back({top, at(stacks, s), at(stacks, s + 1)});
+  }
+  return m;
+}
+
 // Rotation about the z axis by `angle` (radians) followed by a translation.
 inline Vec3 rotate_z(const Vec3& p, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);

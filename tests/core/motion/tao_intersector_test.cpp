@@ -194,7 +194,7 @@ TEST(TaoIntersector, PacketsReportTheHitsOfEachRayAlone) {
       for (int i = 0; i < count; ++i) {
         const auto [first, end] = ranges[size_t(trial + 3 * i) % 6];
         rays[i] = {eye, corner + pixel * Vec3(i % 2, i / 2, 0.0) - eye, 1e-3, 1e30, first, end};
-        packet[i] = {TaoHit{-1.0, 0.0, 0, 0, false, 0.0, 0.0}};  // hits are appended
+        packet[i] = {TaoHit{-1.0, 0.0, 0, 0, false, 0, 0.0, 0.0}};  // hits are appended
         out[i] = &packet[i];
       }
       intersector.intersect_packet(rays, count, out);
