@@ -23,9 +23,10 @@ namespace impasto {
 int solid_orientation(const TimeAggregateObject& tao);
 
 // Whether the TVE of `triangle` over sample interval `interval` faces away from rays of
-// direction `direction` for the whole interval (for an inside-out mesh, pass -direction): with the corners moving linearly, its normal
-// n(s) = e1(s) x e2(s) at s in [0, 1] has n(s) . direction > 0 throughout, by a relative margin
-// far above rounding (a TVE seen edge on at some instant is not back facing).
+// direction `direction` for the whole interval (for an inside-out mesh, pass -direction):
+// with the corners moving linearly, its normal n(s) = e1(s) x e2(s) at s in [0, 1] has
+// n(s) . direction > 0 throughout, by a relative margin far above rounding (a TVE seen edge on
+// at some instant is not back facing).
 bool back_facing_throughout(const TimeAggregateObject& tao, int triangle, int interval,
                             const Vec3& direction);
 

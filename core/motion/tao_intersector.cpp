@@ -180,9 +180,9 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   PatchLaneHits found;
   if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, c->ray_count, found)) return;
   const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
-  const int* const edge_triangles = tao.edge_triangles().data() + tao.edge_triangle_start()[size_t(edge)];
-  const bool two_triangles = tao.edge_triangle_start()[size_t(edge) + 1] -
-                                 tao.edge_triangle_start()[size_t(edge)] == 2;
+  const int first_triangle = tao.edge_triangle_start()[size_t(edge)];
+  const int* const edge_triangles = tao.edge_triangles().data() + first_triangle;
+  const bool two_triangles = tao.edge_triangle_start()[size_t(edge) + 1] - first_triangle == 2;
   for (unsigned lane = 0; lane < args->N; ++lane) {
     const RayLane& l = c->lanes[lane];
     if (args->valid[lane] == 0 || interval < l.first_sample || interval >= l.last_sample) continue;
