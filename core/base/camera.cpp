@@ -118,6 +118,11 @@ Vec3 Camera::view_direction(const Vec3& world_point) const {
   return glm::normalize(-Vec3(world_from_camera_[2]));
 }
 
+Vec4 Camera::center_of_projection() const {
+  // Camera space looks down -z: +z points back along the view axis.
+  return perspective_ ? world_from_camera_[3] : Vec4(Vec3(world_from_camera_[2]), 0.0);
+}
+
 Vec3 Camera::unproject(const Vec2& pixel, double depth) const {
   const Vec2 plane = (pixel - pixel_offset_) / pixels_per_plane_unit_;
   const Vec3 c = perspective_ ? Vec3(plane * depth, -depth) : Vec3(plane, -depth);

@@ -68,6 +68,11 @@ class Camera {
   // world point: the view direction of the thesis's dominant-direction test (§2.1.5).
   Vec3 view_direction(const Vec3& world_point) const;
 
+  // The point every view ray comes from, in homogeneous coordinates: (eye, 1) for a
+  // perspective camera, and for an orthographic one the point at infinity behind it,
+  // (-view axis, 0).
+  Vec4 center_of_projection() const;
+
   // The world-space point at `pixel` and `depth` (inverse of project).
   Vec3 unproject(const Vec2& pixel, double depth) const;
 

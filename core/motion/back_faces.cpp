@@ -5,6 +5,8 @@
 #include <numeric>
 #include <vector>
 
+#include <tbb/parallel_for.h>
+
 namespace impasto {
 
 namespace {
@@ -67,33 +69,52 @@ namespace {
 double l1_norm(const Vec3& v) { return std::abs(v.x) + std::abs(v.y) + std::abs(v.z); }
 }  // namespace
 
-bool back_facing_throughout(const TimeAggregateObject& tao, int triangle, int interval,
-                            const Vec3& direction) {
+bool faces_away_throughout(const TimeAggregateObject& tao, int triangle, int interval,
+                           const Vec4& eye, int orientation) {
   const auto& t = tao.triangles()[size_t(triangle)];
   // The edges move linearly, e_k(s) = e_k + s (f_k - e_k), so that
-  // n(s) = (1 - s) N0 + s N1 - s (1 - s) C, with N0 and N1 the normals at the samples and
-  // C = (f1 - e1) x (f2 - e2); along the ray n(s) . d = a + s (b - a - c) + s^2 c. A face
-  // turned towards the ray at either sample (most of those tested) is known after N0 or N1.
+  // n(s) = (1 - s) N0 + s N1 - s (1 - s) C = n0 + s n1 + s^2 n2, with N0 and N1 the normals at
+  // the samples and C = (f1 - e1) x (f2 - e2); and w p0(s) - e = v0 + s v1.
   const Vec3& p0 = tao.position(interval, t[0]);
   const Vec3 e1 = tao.position(interval, t[1]) - p0, e2 = tao.position(interval, t[2]) - p0;
-  const Vec3 n0 = glm::cross(e1, e2);
-  const double a = glm::dot(n0, direction);
-  if (!(a > 0.0)) return false;
   const Vec3& q0 = tao.position(interval + 1, t[0]);
   const Vec3 f1 = tao.position(interval + 1, t[1]) - q0, f2 = tao.position(interval + 1, t[2]) - q0;
-  const Vec3 n1 = glm::cross(f1, f2);
-  const double b = glm::dot(n1, direction);
-  if (!(b > 0.0)) return false;
-  const Vec3 curve = glm::cross(f1 - e1, f2 - e2);
-  const double c = glm::dot(curve, direction);
-  // |x . d| <= |x|_1 |d|_1 bounds every product here; the margin is far above their rounding.
-  const double margin = 1e-9 * (l1_norm(n0) + l1_norm(n1) + l1_norm(curve)) * l1_norm(direction);
-  if (!(a > margin && b > margin)) return false;
-  if (!(c > 0.0)) return true;  // concave in s (or linear): smallest at an end
-  const double vertex = (a + c - b) / (2.0 * c);
-  if (!(vertex > 0.0 && vertex < 1.0)) return true;
-  const double slope = b - a - c;
-  return a - slope * slope / (4.0 * c) > margin;
+  const double side = double(orientation);
+  const Vec3 n0 = side * glm::cross(e1, e2), n1_sample = side * glm::cross(f1, f2);
+  const Vec3 n2 = side * glm::cross(f1 - e1, f2 - e2);
+  const Vec3 n1 = n1_sample - n0 - n2;
+  const Vec3 v0 = eye.w * p0 - Vec3(eye), v1 = eye.w * (q0 - p0);
+  // g(s) = k0 + k1 s + k2 s^2 + k3 s^3.
+  const double k0 = glm::dot(n0, v0), k1 = glm::dot(n0, v1) + glm::dot(n1, v0);
+  const double k2 = glm::dot(n1, v1) + glm::dot(n2, v0), k3 = glm::dot(n2, v1);
+  // |x . y| <= |x|_1 |y|_1 bounds every product here; the margin is far above their rounding.
+  const double margin =
+      1e-9 * (l1_norm(n0) + l1_norm(n1) + l1_norm(n2)) * (l1_norm(v0) + l1_norm(v1));
+  const auto g = [&](double s) { return k0 + s * (k1 + s * (k2 + s * k3)); };
+  if (!(k0 > margin && g(1.0) > margin)) return false;  // most TVEs tested end here
+  // Stationary points inside the interval: roots of g'(s) = 3 k3 s^2 + 2 k2 s + k1.
+  const auto above_at = [&](double s) { return !(s > 0.0 && s < 1.0) || g(s) > margin; };
+  const double a = 3.0 * k3, b = 2.0 * k2, c = k1;
+  if (a == 0.0) return b == 0.0 || above_at(-c / b);
+  const double discriminant = b * b - 4.0 * a * c;
+  if (discriminant < 0.0) return true;  // g is monotonic
+  const double q = -0.5 * (b + std::copysign(std::sqrt(discriminant), b));
+  if (q == 0.0) return true;  // b = c = 0: the only stationary point is s = 0
+  return above_at(q / a) && above_at(c / q);
+}
+
+BackFacingTves::BackFacingTves(const TimeAggregateObject& tao, const Vec4& eye, int orientation,
+                               int first_interval, int last_interval)
+    : triangle_count_(tao.triangle_count()),
+      first_interval_(std::max(first_interval, 0)),
+      last_interval_(std::min(last_interval, tao.sample_count() - 2)) {
+  if (last_interval_ < first_interval_) return;
+  away_.resize(size_t(last_interval_ - first_interval_ + 1) * size_t(triangle_count_));
+  tbb::parallel_for(first_interval_, last_interval_ + 1, [&](int interval) {
+    uint8_t* row = &away_[size_t(interval - first_interval_) * size_t(triangle_count_)];
+    for (int f = 0; f < triangle_count_; ++f)
+      row[f] = faces_away_throughout(tao, f, interval, eye, orientation);
+  });
 }
 
 }  // namespace impasto

@@ -4,10 +4,14 @@
 // instant it meets a front face (outward normal towards the viewer) nearer than each back
 // face. A trace fragment on a back face is then hidden at its center time by the fragment of
 // the front face that the ray meets at that time, and an effect that reads only visible
-// fragments never reads it. The TVEs that face away from a ray for their whole interval need
-// not be traced for such effects: about half of a closed mesh's hits.
+// fragments never reads it. The TVEs that face away from the camera for their whole interval
+// need not be traced for such effects: about half of a closed mesh's hits.
 #include "base/vec.h"
 #include "motion/time_aggregate_object.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace impasto {
 
@@ -22,12 +26,37 @@ namespace impasto {
 // detect.
 int solid_orientation(const TimeAggregateObject& tao);
 
-// Whether the TVE of `triangle` over sample interval `interval` faces away from rays of
-// direction `direction` for the whole interval (for an inside-out mesh, pass -direction):
-// with the corners moving linearly, its normal n(s) = e1(s) x e2(s) at s in [0, 1] has
-// n(s) . direction > 0 throughout, by a relative margin far above rounding (a TVE seen edge on
-// at some instant is not back facing).
-bool back_facing_throughout(const TimeAggregateObject& tao, int triangle, int interval,
-                            const Vec3& direction);
+// Whether the TVE of `triangle` over sample interval `interval` faces away from every view ray
+// of a camera whose centre of projection is `eye` (Camera::center_of_projection: a point, or
+// for an orthographic camera a point at infinity) at every instant of the interval, for a mesh
+// of solid_orientation `orientation` (+1 or -1; -1 turns every face around).
+//
+// The rays from a centre E that meet the triangle's plane at an instant all see the same side
+// of it: with the corners moving linearly, at s in [0, 1] the normal n(s) = e1(s) x e2(s) is
+// quadratic in s and a corner p0(s) linear, and the side is the sign of
+// g(s) = n(s) . (w p0(s) - e) for eye = (e, w), a cubic. The TVE faces away when
+// orientation * g(s) > 0 throughout, by a relative margin far above rounding (a TVE seen edge
+// on at some instant does not face away); the minimum over [0, 1] is found exactly, at the
+// ends or where g' vanishes.
+bool faces_away_throughout(const TimeAggregateObject& tao, int triangle, int interval,
+                           const Vec4& eye, int orientation);
+
+// faces_away_throughout of every TVE of the sample intervals [first_interval, last_interval],
+// computed once per frame (in parallel): one byte per TVE.
+class BackFacingTves {
+ public:
+  BackFacingTves(const TimeAggregateObject& tao, const Vec4& eye, int orientation,
+                 int first_interval, int last_interval);
+  // False for an interval outside [first_interval, last_interval].
+  bool faces_away(int triangle, int interval) const {
+    if (interval < first_interval_ || interval > last_interval_) return false;
+    return away_[size_t(interval - first_interval_) * size_t(triangle_count_) + size_t(triangle)] != 0;
+  }
+  size_t memory_bytes() const { return away_.capacity(); }
+
+ private:
+  int triangle_count_, first_interval_, last_interval_;
+  std::vector<uint8_t> away_;
+};
 
 }  // namespace impasto

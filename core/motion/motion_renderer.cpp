@@ -266,11 +266,11 @@ std::vector<uint8_t> speed_line_mask(const Camera& camera, const PixelRect& wind
   return mask;
 }
 
-// TaoRay::skip_back_faces for the rays of `camera` through object `o` (skip_hidden_back_faces):
-// the mesh's solid_orientation where its effects read only visible fragments and not the trace
-// components, and every sample lies beyond the near clip plane, so that each ray starts
-// outside it (the view depth is affine in the position: the smallest over the samples'
-// bounding box is at a corner); else 0.
+// The orientation with which the rays of `camera` may skip the back faces of object `o`
+// (skip_hidden_back_faces; BackFacingTves): the mesh's solid_orientation where its effects read
+// only visible fragments and not the trace components, and every sample lies beyond the near
+// clip plane, so that each ray starts outside it (the view depth is affine in the position: the
+// smallest over the samples' bounding box is at a corner); else 0.
 int back_faces_to_skip(const Camera& camera, const MotionObject& o) {
   for (const MotionEffect& e : o.effects)
     if (e.include_occluded || e.kind == MotionEffectKind::SpeedLines) return 0;
@@ -293,9 +293,18 @@ void MotionRenderer::prepare() {
   if (intersectors_.size() == objects_.size()) return;
   intersectors_.clear();
   for (const MotionObject& o : objects_) intersectors_.push_back(std::make_unique<TaoIntersector>(*o.tao));
-  skip_back_faces_.clear();
-  for (const MotionObject& o : objects_)
-    skip_back_faces_.push_back(settings_.skip_hidden_back_faces ? back_faces_to_skip(camera_, o) : 0);
+  back_faces_.clear();
+  for (size_t k = 0; k < objects_.size(); ++k) {
+    const int orientation =
+        settings_.skip_hidden_back_faces ? back_faces_to_skip(camera_, objects_[k]) : 0;
+    back_faces_.push_back(orientation == 0 ? nullptr
+                                           : std::make_unique<BackFacingTves>(
+                                                 *objects_[k].tao, camera_.center_of_projection(),
+                                                 orientation, needed_intervals_[k].first,
+                                                 needed_intervals_[k].second));
+  }
+  back_faces_of_object_.clear();
+  for (const auto& b : back_faces_) back_faces_of_object_.push_back(b.get());
   effect_masks_.clear();
   effect_triangles_.clear();
   for (const MotionObject& o : objects_)
@@ -410,13 +419,13 @@ const TimeCellSet* read_cells(const std::vector<MotionObject>& objects, double t
 
 // Every object's hits along the view rays through `count` (1 to kPacketRays) full-frame pixel
 // coordinates, ray i over the sample intervals (*intervals[i])[k] of object k, traced as one
-// packet per object: (*hits[i])[k]. `skip_back_faces`, if given, holds per object the rays'
-// TaoRay::skip_back_faces.
+// packet per object: (*hits[i])[k]. `back_faces`, if given, holds per object the rays'
+// TaoRay::back_faces.
 void trace_objects(const Camera& camera,
                    const std::vector<std::unique_ptr<TaoIntersector>>& intersectors,
                    const Vec2* pixels, const std::vector<std::pair<int, int>>* const* intervals,
                    int count, std::vector<std::vector<TaoHit>>* const* hits,
-                   const int* skip_back_faces = nullptr) {
+                   const BackFacingTves* const* back_faces = nullptr) {
   TaoRay rays[TaoIntersector::kPacketRays];
   for (int i = 0; i < count; ++i) {
     Vec3 origin, direction;
@@ -428,7 +437,7 @@ void trace_objects(const Camera& camera,
     std::vector<TaoHit>* object_hits[TaoIntersector::kPacketRays];
     for (int i = 0; i < count; ++i) {
       std::tie(rays[i].first_interval, rays[i].last_interval) = (*intervals[i])[k];
-      rays[i].skip_back_faces = skip_back_faces ? skip_back_faces[k] : 0;
+      rays[i].back_faces = back_faces ? back_faces[k] : nullptr;
       object_hits[i] = &(*hits[i])[k];
       object_hits[i]->clear();
     }
@@ -670,7 +679,7 @@ void MotionRenderer::packet_fragments(const Vec2* pixels, const MotionPixelNeeds
     intervals[i] = &needs[i]->intervals;
     hits[i] = &b.hits[i];
   }
-  trace_objects(camera_, intersectors_, pixels, intervals, count, hits, skip_back_faces_.data());
+  trace_objects(camera_, intersectors_, pixels, intervals, count, hits, back_faces_of_object_.data());
   for (int i = 0; i < count; ++i) {
     const MotionPixelNeeds& n = *needs[i];
     RayWorkspace& w = b.ray;

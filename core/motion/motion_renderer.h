@@ -6,6 +6,7 @@
 #include "base/camera.h"
 #include "base/image.h"
 #include "base/tiles.h"
+#include "motion/back_faces.h"
 #include "motion/coverage_composite.h"
 #include "motion/motion_effects.h"
 #include "motion/motion_shading.h"
@@ -35,7 +36,7 @@ struct MotionRenderSettings {
   int rays_per_pixel = 1;  // a square (1, 4, 9, ...): stratified sub-pixel rays, box filter
   int tile_size = 32;      // pixels
   Vec4f background{0.0f};  // premultiplied RGBA under the effects
-  // Skip the TVEs that face away from a ray (motion/back_faces.h) for objects where that
+  // Skip the TVEs that face away from the camera (motion/back_faces.h) for objects where that
   // cannot change a pixel: closed meshes (solid_orientation), lying beyond the
   // camera's near clip, whose effects read neither hidden fragments (include_occluded) nor
   // the connectivity of traces (speed lines). Off: every TVE is traced.
@@ -126,9 +127,11 @@ class MotionRenderer {
   std::vector<unsigned> object_fields_;  // per object: the TraceField bits its effects read
   int rays_per_side_ = 1;
   std::vector<std::unique_ptr<TaoIntersector>> intersectors_;
-  // Per object (built by prepare()): TaoRay::skip_back_faces of the frame's rays
-  // (MotionRenderSettings::skip_hidden_back_faces).
-  std::vector<int> skip_back_faces_;
+  // Per object (built by prepare()): the TVEs that face away from the camera, or null where
+  // none is skipped (MotionRenderSettings::skip_hidden_back_faces); the same as plain
+  // pointers, the rays' TaoRay::back_faces.
+  std::vector<std::unique_ptr<BackFacingTves>> back_faces_;
+  std::vector<const BackFacingTves*> back_faces_of_object_;
   // Per effect of every object in order (built by prepare()): window-sized bytes, 1 where the
   // effect can emit (speed lines: near the screen paths of the triangles around its seeds), or
   // empty for an effect that may emit anywhere. Other pixels skip the effect and the times only

@@ -1,6 +1,5 @@
 #include "motion/tao_intersector.h"
 
-#include "motion/back_faces.h"
 #include "motion/bilinear_patch.h"
 
 #include <embree3/rtcore.h>
@@ -44,28 +43,6 @@ struct RayLane {
   int first_sample = 0, last_sample = -1;
 };
 
-// Per ray, the TVEs whose facing it last tested (back_facing_throughout), each in the slot of
-// its number (interval * N_F + triangle) modulo kSlots: every TVE is met at each of its hits,
-// as a rule two, and a hit has two TVEs.
-struct FacingCache {
-  static constexpr int kSlots = 32;
-  int64_t tve[kSlots];
-  bool away[kSlots];
-  void clear() { std::fill(tve, tve + kSlots, int64_t(-1)); }
-  // Whether TVE (triangle, interval) faces away from `away_direction` (TaoRay::skip_back_faces
-  // times the ray's direction).
-  bool faces_away(const TimeAggregateObject& tao, int triangle, int interval,
-                  const Vec3& away_direction) {
-    const int64_t key = int64_t(interval) * tao.triangle_count() + triangle;
-    const int slot = int(key % kSlots);
-    if (tve[slot] != key) {
-      tve[slot] = key;
-      away[slot] = back_facing_throughout(tao, triangle, interval, away_direction);
-    }
-    return away[slot];
-  }
-};
-
 // The context of one intersect_packet call: Embree's context first, so the callbacks can cast.
 struct CollectContext {
   RTCIntersectContext context;
@@ -77,8 +54,8 @@ struct CollectContext {
   // [first_sample, last_sample - 1] is tested for no lane.
   int first_sample, last_sample;
   PatchRayLanes patch_rays;  // the same rays, lane by lane, for the patch test
-  // Per lane, of rays that skip back faces (cleared for those): the thread's caches.
-  FacingCache* facing;
+  // The lanes' TaoRay::back_faces when they all have the same, else null.
+  const BackFacingTves* back_faces;
 };
 static_assert(TaoIntersector::kPacketRays == kPatchLanes);
 
@@ -127,13 +104,10 @@ void triangle_filter(const RTCFilterFunctionNArguments* args) {
     }
     if (!(distance > l.ray->t_min && distance < l.ray->t_max)) continue;
     uint8_t back_facing = 0;
-    if (l.ray->skip_back_faces != 0) {  // the TVEs of intervals sample - 1 and sample
-      const Vec3 away = double(l.ray->skip_back_faces) * direction;
-      FacingCache& facing = c->facing[lane];
-      const bool first_away = sample - 1 < l.first_sample ||
-                              facing.faces_away(tao, triangle, sample - 1, away);
-      const bool second_away =
-          sample >= l.last_sample || facing.faces_away(tao, triangle, sample, away);
+    if (const BackFacingTves* away = l.ray->back_faces) {  // TVEs of sample - 1 and sample
+      const bool first_away =
+          sample - 1 < l.first_sample || away->faces_away(triangle, sample - 1);
+      const bool second_away = sample >= l.last_sample || away->faces_away(triangle, sample);
       if (first_away && second_away) continue;
       back_facing = uint8_t(first_away | second_away << 1);
     }
@@ -176,23 +150,25 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   const int interval =
       static_cast<const PatchChunk*>(args->geometryUserPtr)->first_interval + local_interval;
   if (interval < c->first_sample || interval >= c->last_sample) return;
+  const int first_triangle = tao.edge_triangle_start()[size_t(edge)];
+  const int* const edge_triangles = tao.edge_triangles().data() + first_triangle;
+  const bool two_triangles = tao.edge_triangle_start()[size_t(edge) + 1] - first_triangle == 2;
+  // No lane would keep a hit: about half the patches of a closed mesh.
+  if (c->back_faces && two_triangles && c->back_faces->faces_away(edge_triangles[0], interval) &&
+      c->back_faces->faces_away(edge_triangles[1], interval))
+    return;
   const BilinearPatch patch = edge_patch(tao, interval, edge);
   PatchLaneHits found;
   if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, c->ray_count, found)) return;
   const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
-  const int first_triangle = tao.edge_triangle_start()[size_t(edge)];
-  const int* const edge_triangles = tao.edge_triangles().data() + first_triangle;
-  const bool two_triangles = tao.edge_triangle_start()[size_t(edge) + 1] - first_triangle == 2;
   for (unsigned lane = 0; lane < args->N; ++lane) {
     const RayLane& l = c->lanes[lane];
     if (args->valid[lane] == 0 || interval < l.first_sample || interval >= l.last_sample) continue;
     if (found.count[lane] == 0) continue;
     uint8_t back_facing = 0;
-    if (l.ray->skip_back_faces != 0 && two_triangles) {  // the TVEs of the edge's triangles
-      const Vec3 away = double(l.ray->skip_back_faces) * l.ray->direction;
-      FacingCache& facing = c->facing[lane];
-      const bool first_away = facing.faces_away(tao, edge_triangles[0], interval, away);
-      const bool second_away = facing.faces_away(tao, edge_triangles[1], interval, away);
+    if (const BackFacingTves* away = l.ray->back_faces; away && two_triangles) {
+      const bool first_away = away->faces_away(edge_triangles[0], interval);
+      const bool second_away = away->faces_away(edge_triangles[1], interval);
       if (first_away && second_away) continue;
       back_facing = uint8_t(first_away | second_away << 1);
     }
@@ -322,8 +298,8 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
   if (count < 1 || count > kPacketRays)
     throw std::invalid_argument("TaoIntersector::intersect_packet: 1 to " +
                                 std::to_string(kPacketRays) + " rays, not " + std::to_string(count));
-  thread_local FacingCache facing[kPacketRays];
-  CollectContext c{{}, &tao_, 0, {}, count, std::numeric_limits<int>::max(), -1, {}, facing};
+  CollectContext c{{}, &tao_, 0, {}, count, std::numeric_limits<int>::max(), -1, {},
+                   rays[0].back_faces};
   rtcInitIntersectContext(&c.context);
   size_t first_hit[kPacketRays] = {};
   alignas(64) int valid[kPacketRays] = {};
@@ -334,7 +310,7 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     const int first_interval = std::max(ray.first_interval, 0);
     const int last_interval = std::min(ray.last_interval, tao_.sample_count() - 2);
     c.lanes[i] = {&ray, hits[i], first_interval, last_interval + 1};
-    if (ray.skip_back_faces != 0) c.facing[i].clear();
+    if (ray.back_faces != c.back_faces) c.back_faces = nullptr;
     first_hit[i] = hits[i]->size();
     if (first_interval > last_interval) continue;
     valid[i] = -1;

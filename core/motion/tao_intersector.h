@@ -7,6 +7,7 @@
 // never stops at a hit: the triangle filter and the patch callback record the hit in double
 // precision and reject it, so Embree visits every primitive along the ray.
 #include "base/vec.h"
+#include "motion/back_faces.h"
 #include "motion/time_aggregate_object.h"
 
 #include <atomic>
@@ -26,8 +27,8 @@ struct TaoHit {
   int step;         // sample index (triangle) or interval index (patch)
   int primitive;    // triangle index (triangle) or edge index (patch)
   bool on_patch;
-  // For a ray that skips back faces (TaoRay::skip_back_faces): bit 0 set when the hit's first
-  // TVE faces away from the ray for its whole interval (back_facing_throughout), bit 1 the
+  // For a ray that skips back faces (TaoRay::back_faces): bit 0 set when the hit's first TVE
+  // faces away from the ray for its whole interval (BackFacingTves::faces_away), bit 1 the
   // same for its second. A triangle hit's TVEs are those of intervals step - 1 and step, a
   // patch hit's those of its edge's two triangles (edge_triangles order) over interval step.
   // A TVE outside the ray's intervals counts as facing away. 0 for other rays.
@@ -54,15 +55,15 @@ inline bool ray_order(const TaoHit& x, const TaoHit& y) {
 
 // A ray of intersect_packet: origin + distance * direction for distance in (t_min, t_max),
 // reporting the primitives of the sample intervals [first_interval, last_interval]. With
-// skip_back_faces = the TAO's solid_orientation (+1 or -1), for a ray that starts outside the
-// TAO, a hit whose TVEs all face away from the ray (TaoHit::back_facing) is not reported: the
-// trace fragments of those TVEs are hidden (motion/back_faces.h), and build_trace_segments
-// leaves them out. 0: every hit is reported.
+// back_faces (the TAO's TVEs that face away from the camera of a ray that starts outside the
+// TAO), a hit whose TVEs all face away (TaoHit::back_facing) is not reported: the trace
+// fragments of those TVEs are hidden (motion/back_faces.h), and build_trace_segments leaves
+// them out. Null: every hit is reported.
 struct TaoRay {
   Vec3 origin, direction;
   double t_min, t_max;
   int first_interval = 0, last_interval = 1 << 30;
-  int skip_back_faces = 0;
+  const BackFacingTves* back_faces = nullptr;
 };
 
 class TaoIntersector {

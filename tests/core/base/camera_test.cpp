@@ -275,6 +275,28 @@ TEST(Camera, ViewDirectionPointsFromEyeOrAlongAxis) {
   EXPECT_LT(glm::length(ortho.view_direction(w) + Vec3(q.world_from_camera[2])), 1e-12);
 }
 
+TEST(Camera, EveryViewRayComesFromTheCentreOfProjection) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const bool perspective : {true, false})
+    for (int c = 0; c < 5; ++c) {
+      const BlenderCameraParams p = random_params(rng, perspective);
+      const Camera camera = Camera::from_blender(p);
+      const Vec4 centre = camera.center_of_projection();
+      EXPECT_EQ(centre.w, perspective ? 1.0 : 0.0);
+      for (int i = 0; i < 20; ++i) {
+        const Vec2 pixel(p.resolution_x * u(rng), p.resolution_y * u(rng));
+        const Vec3 near = camera.unproject(pixel, 0.5);
+        const Vec3 along = camera.unproject(pixel, 3.0) - near;
+        // From the eye through the ray's points; orthographic: along the axis, away from the
+        // point at infinity behind the camera.
+        const Vec3 from = perspective ? near - Vec3(centre) : -Vec3(centre);
+        EXPECT_LT(glm::length(glm::cross(from, along)), 1e-9 * glm::length(from) * glm::length(along));
+        EXPECT_GT(glm::dot(from, along), 0.0);
+      }
+    }
+}
+
 TEST(Camera, InvalidParametersThrow) {
   const auto throws = [](auto edit) {
     BlenderCameraParams p = default_params();
