@@ -458,7 +458,7 @@ void collect_fragments(const Camera& camera, const std::vector<MotionObject>& ob
   w.segments.resize(objects.size());
   bool any_segment = false;
   for (size_t k = 0; k < objects.size(); ++k) {
-    build_trace_segments(*objects[k].tao, hits[k], w.segments[k]);
+    build_trace_segments(*objects[k].tao, hits[k], origin, direction, w.segments[k]);
     any_segment |= !w.segments[k].empty();
   }
   if (!any_segment) return;  // no fragments (the ray misses every object, as a rule)

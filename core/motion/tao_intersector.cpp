@@ -64,8 +64,92 @@ bool count_embree_bytes(void* user, ssize_t bytes, bool /*post*/) {
   return true;
 }
 
+// Möller–Trumbore in double precision: the ray's hit with triangle f of `sample`, (u, v) the
+// weights of its corners 1 and 2 (the point may lie outside); false when the ray is parallel
+// to the triangle's plane.
+bool double_precision_hit(const TimeAggregateObject& tao, int sample, int f, const Vec3& origin,
+                          const Vec3& direction, double& u, double& v, double& distance) {
+  const auto& t = tao.triangles()[size_t(f)];
+  const Vec3& p0 = tao.position(sample, t[0]);
+  const Vec3 e1 = tao.position(sample, t[1]) - p0, e2 = tao.position(sample, t[2]) - p0;
+  const Vec3 pv = glm::cross(direction, e2);
+  const double det = glm::dot(e1, pv);
+  if (det == 0.0) return false;
+  const Vec3 tv = origin - p0;
+  const Vec3 qv = glm::cross(tv, e1);
+  u = glm::dot(tv, pv) / det;
+  v = glm::dot(direction, qv) / det;
+  distance = glm::dot(e2, qv) / det;
+  return true;
+}
+
+// From the hit (u, v, distance) of the ray with `triangle` of `sample` (double_precision_hit),
+// steps across the edge beyond which the point lies furthest (the corner weight most negative)
+// to the triangle on the other side, until one holds the point; then updates the arguments to
+// that triangle and its hit. Gives up, leaving them, after a few steps or at an open edge.
+void walk_to_triangle_holding_hit(const TimeAggregateObject& tao, int sample, const Vec3& origin,
+                                  const Vec3& direction, int& triangle, double& u, double& v,
+                                  double& distance) {
+  constexpr int kMaxSteps = 8;
+  int at = triangle, previous = -1;
+  double at_u = u, at_v = v, at_distance = distance;
+  for (int step = 0; step < kMaxSteps; ++step) {
+    const double weights[3] = {1.0 - at_u - at_v, at_u, at_v};
+    // The edges of triangle_edges (v0 v1, v1 v2, v2 v0) opposite corners 2, 0 and 1.
+    constexpr int kOppositeEdge[3] = {1, 2, 0};
+    int corner = -1;
+    for (int c = 0; c < 3; ++c)
+      if (weights[c] < 0.0 && (corner < 0 || weights[c] < weights[corner])) corner = c;
+    if (corner < 0) {  // inside
+      triangle = at, u = at_u, v = at_v, distance = at_distance;
+      return;
+    }
+    const int edge = tao.triangle_edges(at)[size_t(kOppositeEdge[corner])];
+    const int first = tao.edge_triangle_start()[size_t(edge)];
+    if (tao.edge_triangle_start()[size_t(edge) + 1] - first != 2) return;
+    const int* pair = tao.edge_triangles().data() + first;
+    const int across = pair[0] == at ? pair[1] : pair[0];
+    if (across == previous) return;  // back and forth: the point lies on no triangle here
+    previous = at;
+    at = across;
+    if (!double_precision_hit(tao, sample, at, origin, direction, at_u, at_v, at_distance)) return;
+  }
+}
+
+// Whether the hit (u, v) lies on the triangle within kOnBoundary in its corner weights.
+constexpr double kOnBoundary = 1e-9;
+// Patch hits this close to a sample time (in r) have the edge's triangles at that sample tested
+// for hits too (patch_intersect).
+constexpr double kNearSample = 1e-5;
+bool holds(double u, double v) {
+  return u >= -kOnBoundary && v >= -kOnBoundary && u + v <= 1.0 + kOnBoundary;
+}
+
+// Records the hit (u, v, distance) of lane l's ray with `triangle` of `sample` (u, v clamped onto
+// the triangle) unless it lies outside the ray's range or both its TVEs face away from the ray.
+void record_triangle_hit(const TimeAggregateObject& tao, const RayLane& l, int sample,
+                         int triangle, double u, double v, double distance) {
+  u = std::clamp(u, 0.0, 1.0);
+  v = std::clamp(v, 0.0, 1.0);
+  if (u + v > 1.0) {
+    const double excess = 0.5 * (u + v - 1.0);
+    u -= excess;
+    v -= excess;
+  }
+  if (!(distance > l.ray->t_min && distance < l.ray->t_max)) return;
+  uint8_t back_facing = 0;
+  if (const BackFacingTves* away = l.ray->back_faces) {  // TVEs of sample - 1 and sample
+    const bool first_away = sample - 1 < l.first_sample || away->faces_away(triangle, sample - 1);
+    const bool second_away = sample >= l.last_sample || away->faces_away(triangle, sample);
+    if (first_away && second_away) return;
+    back_facing = uint8_t(first_away | second_away << 1);
+  }
+  l.hits->push_back(
+      {distance, tao.times()[size_t(sample)], sample, triangle, false, back_facing, u, v});
+}
+
 // Triangle hits reported by Embree (its float test is watertight) are recomputed in double
-// against the same triangle, recorded, and rejected so that traversal goes on.
+// precision, recorded, and rejected so that traversal goes on.
 void triangle_filter(const RTCFilterFunctionNArguments* args) {
   const auto* c = reinterpret_cast<const CollectContext*>(args->context);
   const TimeAggregateObject& tao = *c->tao;
@@ -75,44 +159,19 @@ void triangle_filter(const RTCFilterFunctionNArguments* args) {
     const RayLane& l = c->lanes[lane];
     const int sample = c->chunk_first_sample + int(RTCHitN_geomID(args->hit, args->N, lane));
     if (sample < l.first_sample || sample > l.last_sample) continue;
-    const int triangle = int(RTCHitN_primID(args->hit, args->N, lane));
-    const auto& t = tao.triangles()[size_t(triangle)];
-    const Vec3& p0 = tao.position(sample, t[0]);
-    const Vec3 e1 = tao.position(sample, t[1]) - p0, e2 = tao.position(sample, t[2]) - p0;
-    // Möller–Trumbore in double precision.
+    int triangle = int(RTCHitN_primID(args->hit, args->N, lane));
     const Vec3& origin = l.ray->origin;
     const Vec3& direction = l.ray->direction;
-    const Vec3 pv = glm::cross(direction, e2);
-    const double det = glm::dot(e1, pv);
     double u = RTCHitN_u(args->hit, args->N, lane), v = RTCHitN_v(args->hit, args->N, lane);
     double distance = RTCRayN_tfar(args->ray, args->N, lane);
-    if (det != 0.0) {
-      const Vec3 tv = origin - p0;
-      const Vec3 qv = glm::cross(tv, e1);
-      u = glm::dot(tv, pv) / det;
-      v = glm::dot(direction, qv) / det;
-      distance = glm::dot(e2, qv) / det;
-      // Embree decided that the ray hits; near an edge, double precision may land a hair
-      // outside. Keep the point on the triangle.
-      u = std::clamp(u, 0.0, 1.0);
-      v = std::clamp(v, 0.0, 1.0);
-      if (u + v > 1.0) {
-        const double excess = 0.5 * (u + v - 1.0);
-        u -= excess;
-        v -= excess;
-      }
-    }
-    if (!(distance > l.ray->t_min && distance < l.ray->t_max)) continue;
-    uint8_t back_facing = 0;
-    if (const BackFacingTves* away = l.ray->back_faces) {  // TVEs of sample - 1 and sample
-      const bool first_away =
-          sample - 1 < l.first_sample || away->faces_away(triangle, sample - 1);
-      const bool second_away = sample >= l.last_sample || away->faces_away(triangle, sample);
-      if (first_away && second_away) continue;
-      back_facing = uint8_t(first_away | second_away << 1);
-    }
-    l.hits->push_back(
-        {distance, tao.times()[size_t(sample)], sample, triangle, false, back_facing, u, v});
+    // Seen edge on (no double precision hit), Embree's hit is kept. Else, near an edge or a
+    // vertex, Embree's float test may give the hit to a triangle that double precision places
+    // the point a hair outside of: it goes to the triangle that holds the point, found by
+    // walking across the edges the point lies beyond. (Else the TVEs of that triangle would
+    // miss their ends at this sample: a hole in the trace.)
+    if (double_precision_hit(tao, sample, triangle, origin, direction, u, v, distance))
+      walk_to_triangle_holding_hit(tao, sample, origin, direction, triangle, u, v, distance);
+    record_triangle_hit(tao, l, sample, triangle, u, v, distance);
   }
 }
 
@@ -165,6 +224,22 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
     const RayLane& l = c->lanes[lane];
     if (args->valid[lane] == 0 || interval < l.first_sample || interval >= l.last_sample) continue;
     if (found.count[lane] == 0) continue;
+    // A crossing of the swept edge within a hair of a sample time lies next to the edge's
+    // triangles at that sample, which Embree's float test may miss where double precision has
+    // the ray meet them (at a silhouette, it misses both): they are tested here too.
+    for (int k = 0; k < found.count[lane]; ++k) {
+      const double r = found.r[k][lane];
+      if (r > kNearSample && r < 1.0 - kNearSample) continue;
+      const int sample = r < 0.5 ? interval : interval + 1;
+      if (sample < l.first_sample || sample > l.last_sample) continue;
+      for (int j = 0; j < (two_triangles ? 2 : 1); ++j) {
+        double u, v, distance;
+        if (double_precision_hit(tao, sample, edge_triangles[j], l.ray->origin, l.ray->direction,
+                                 u, v, distance) &&
+            holds(u, v))
+          record_triangle_hit(tao, l, sample, edge_triangles[j], u, v, distance);
+      }
+    }
     uint8_t back_facing = 0;
     if (const BackFacingTves* away = l.ray->back_faces; away && two_triangles) {
       const bool first_away = away->faces_away(edge_triangles[0], interval);

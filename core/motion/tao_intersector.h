@@ -5,7 +5,10 @@
 // triangles and one of patches per run of a few consecutive samples so that a query for some
 // sample intervals only traverses the scenes of those intervals. Traversal
 // never stops at a hit: the triangle filter and the patch callback record the hit in double
-// precision and reject it, so Embree visits every primitive along the ray.
+// precision and reject it, so Embree visits every primitive along the ray. Where Embree's float
+// test and double precision disagree, near edges and vertices, a triangle hit goes to the
+// triangle that holds the point in double precision, and a patch hit within a hair of a sample
+// time has the edge's triangles at that sample tested too, so that no TVE misses an end.
 #include "base/vec.h"
 #include "motion/back_faces.h"
 #include "motion/time_aggregate_object.h"

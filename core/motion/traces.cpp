@@ -34,6 +34,27 @@ double fraction_of(double time, double begin, double end) {
   return std::clamp((time - begin) / (end - begin), 0.0, 1.0);
 }
 
+// Whether the line origin + t direction meets triangle f, its corners moving linearly over
+// sample interval `interval`, at `time` in that interval.
+bool ray_meets_triangle_at(const TimeAggregateObject& tao, int f, int interval, double time,
+                           const Vec3& origin, const Vec3& direction) {
+  const double r = fraction_of(time, tao.times()[size_t(interval)], tao.times()[size_t(interval) + 1]);
+  const auto& t = tao.triangles()[size_t(f)];
+  Vec3 p[3];
+  for (int c = 0; c < 3; ++c) {
+    const Vec3& a = tao.position(interval, t[c]);
+    p[c] = a + r * (tao.position(interval + 1, t[c]) - a);
+  }
+  // Möller–Trumbore.
+  const Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+  const Vec3 pv = glm::cross(direction, e2);
+  const double det = glm::dot(e1, pv);
+  if (det == 0.0) return false;  // the ray lies in the triangle's plane
+  const Vec3 tv = origin - p[0];
+  const double u = glm::dot(tv, pv) / det, v = glm::dot(direction, glm::cross(tv, e1)) / det;
+  return u >= 0.0 && v >= 0.0 && u + v <= 1.0;
+}
+
 int find_root(int* parent, int i) {
   while (parent[i] != i) {
     parent[i] = parent[parent[i]];
@@ -89,13 +110,15 @@ struct SegmentScratch {
 }  // namespace
 
 std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
-                                               const std::vector<TaoHit>& hits) {
+                                               const std::vector<TaoHit>& hits,
+                                               const Vec3& origin, const Vec3& direction) {
   std::vector<TraceSegment> segments;
-  build_trace_segments(tao, hits, segments);
+  build_trace_segments(tao, hits, origin, direction, segments);
   return segments;
 }
 
 void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoHit>& hits,
+                          const Vec3& origin, const Vec3& direction,
                           std::vector<TraceSegment>& segments) {
   if (hits.empty()) {
     segments.clear();
@@ -236,27 +259,28 @@ void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoH
       }
       if (!duplicate) kept.push_back(int(k));
     }
-    // Hits at the same distance (a surface moving within its own plane, seen face on) are
-    // ordered by time: the trace runs through them in time order (stable insertion sort of
-    // each run of equal distances).
-    for (size_t run = 0; run < kept.size();) {
-      size_t end = run + 1;
-      while (end < kept.size() && same_distance(hits[size_t(hit_of(size_t(kept[end - 1])))],
-                                                hits[size_t(hit_of(size_t(kept[end])))]))
-        ++end;
-      for (size_t i = run + 1; i < end; ++i) {
-        const int k = kept[i];
-        const double time = hits[size_t(hit_of(size_t(k)))].time;
-        size_t j = i;
-        for (; j > run && hits[size_t(hit_of(size_t(kept[j - 1])))].time > time; --j)
-          kept[j] = kept[j - 1];
-        kept[j] = k;
-      }
-      run = end;
+    // The trace runs through the TVE in time: between two consecutive kept hits in time order
+    // the ray meets the moving triangle throughout or not at all, which the middle instant
+    // tells. Pairing the hits two by two would trust their count, which near an edge or a
+    // vertex the boundary's primitives do not always agree on: Embree's float test may report
+    // a triangle the ray passes a hair outside of next to the patch it truly crosses, and two
+    // edges' patches report one point where the ray passes through a vertex's path, which
+    // may be an entry, or a touch. (Stable insertion sort: ties in time, as seen face on, keep
+    // the ray order.)
+    for (size_t i = 1; i < kept.size(); ++i) {
+      const int k = kept[i];
+      const double time = hits[size_t(hit_of(size_t(k)))].time;
+      size_t j = i;
+      for (; j > 0 && hits[size_t(hit_of(size_t(kept[j - 1])))].time > time; --j) kept[j] = kept[j - 1];
+      kept[j] = k;
     }
-    if (kept.size() % 2 == 0)
-      for (size_t k = 0; k + 1 < kept.size(); k += 2)
-        add_segment(tve, hit_of(size_t(kept[k])), hit_of(size_t(kept[k + 1])));
+    const int interval = int(tve >> triangle_bits), triangle = int(tve & triangle_mask);
+    for (size_t k = 0; k + 1 < kept.size(); ++k) {
+      const int hit0 = hit_of(size_t(kept[k])), hit1 = hit_of(size_t(kept[k + 1]));
+      const double middle = 0.5 * (hits[size_t(hit0)].time + hits[size_t(hit1)].time);
+      if (ray_meets_triangle_at(tao, triangle, interval, middle, origin, direction))
+        add_segment(tve, hit0, hit1);
+    }
     first = last;
   }
   segments.resize(segment_count);

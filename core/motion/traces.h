@@ -28,21 +28,25 @@ struct TraceSegment {
   int hit0 = -1, hit1 = -1;
 };
 
-// §5.3.3: assigns every hit to the TVEs whose boundary it lies on (a triangle hit at sample i
-// to TVEs i-1 and i, a patch hit to the TVEs of the edge's triangles), sorts each TVE's hits by
-// distance, removes duplicates (one point reported by several primitives of the TVE's boundary,
-// as on shared edges: same distance and time within 1e-9 relative), and pairs them in order
-// into segments. A TVE with an odd number of hits (the ray grazed its boundary) gives none.
-// Segments that share a hit (adjacent TVEs) belong to the same connected component; components
-// are numbered from 0. `hits` are those of one ray, in any order (intersect_all sorts them by
-// distance; intersect_packet unsorted may repeat one): the segments do not depend on it. A
-// TVE that a hit marks as facing away (TaoHit::back_facing, for rays that skip back faces)
-// is given no segment.
+// §5.3.3: assigns every hit of the ray origin + distance * direction to the TVEs whose
+// boundary it lies on (a triangle hit at sample i to TVEs i-1 and i, a patch hit to the TVEs of
+// the edge's triangles). A TVE with an entry and an exit at distinct distances, the usual
+// case, gives the segment between them. Of a TVE's other hits, duplicates are removed (one
+// point reported by several primitives of the TVE's boundary, as on shared edges: same
+// distance and time within 1e-9 relative), and consecutive hits in time make a segment where
+// the ray meets the moving triangle at their middle instant; a lone hit (the ray grazed the
+// boundary) gives none. Segments that share a hit (adjacent TVEs) belong to the same connected
+// component; components are numbered from 0. `hits` are those of one ray, in any order
+// (intersect_all sorts them by distance; intersect_packet unsorted may repeat one): the
+// segments do not depend on it. A TVE that a hit marks as facing away (TaoHit::back_facing,
+// for rays that skip back faces) is given no segment.
 std::vector<TraceSegment> build_trace_segments(const TimeAggregateObject& tao,
-                                               const std::vector<TaoHit>& hits);
+                                               const std::vector<TaoHit>& hits,
+                                               const Vec3& origin, const Vec3& direction);
 // The same, written to `segments` (replacing what it held), so that a caller tracing many
 // rays reuses its storage.
 void build_trace_segments(const TimeAggregateObject& tao, const std::vector<TaoHit>& hits,
+                          const Vec3& origin, const Vec3& direction,
                           std::vector<TraceSegment>& segments);
 
 // Surface properties at one point of a trace.

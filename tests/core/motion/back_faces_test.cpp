@@ -177,7 +177,7 @@ TEST(BackFaces, SkippingRaysKeepEverySegmentOfTheTvesThatFaceThem) {
           std::vector<TaoHit>* out = &hits;
           intersector.intersect_packet(&ray, 1, &out);
           std::vector<std::tuple<int, int, double, double, double, double>> s;
-          for (const TraceSegment& g : build_trace_segments(*tao, hits))
+          for (const TraceSegment& g : build_trace_segments(*tao, hits, origin, direction))
             s.emplace_back(g.interval, g.triangle, g.time0, g.time1, g.depth0, g.depth1);
           std::sort(s.begin(), s.end());
           return s;

@@ -22,7 +22,7 @@ std::vector<TraceSegment> trace(const TimeAggregateObject& tao, const Vec3& orig
   std::vector<TaoHit> hits;
   intersector.intersect_all(origin, direction, 0.0, 1e30, hits);
   if (hits_out) *hits_out = hits;
-  return build_trace_segments(tao, hits);
+  return build_trace_segments(tao, hits, origin, direction);
 }
 
 // The union of the segments' time intervals, asserting they chain without gaps or overlaps.
@@ -175,7 +175,7 @@ TEST(Traces, SegmentsDoNotDependOnTheOrderOfTheHits) {
     std::vector<TaoHit> shuffled = hits;
     for (size_t i = 0; i < hits.size(); i += 3) shuffled.push_back(hits[i]);  // repeats
     std::shuffle(shuffled.begin(), shuffled.end(), random);
-    const std::vector<TraceSegment> segments = build_trace_segments(*tao, shuffled);
+    const std::vector<TraceSegment> segments = build_trace_segments(*tao, shuffled, origin, direction);
     ASSERT_EQ(segments.size(), sorted.size());
     for (size_t i = 0; i < sorted.size(); ++i) {
       const TraceSegment &a = sorted[i], &b = segments[i];
@@ -220,6 +220,85 @@ TEST(Traces, SharedEdgeHitAtASampleTimeIsCountedOnce) {
   int at_half = 0;
   for (const TaoHit& h : hits) at_half += std::abs(h.time - 0.5) < 1e-12;
   EXPECT_GE(at_half, 3);
+}
+
+// How many times the ray meets the mesh of `tao` at `time` (its corners interpolated linearly
+// between samples, as the TVEs sweep them), in double precision.
+int crossings_at(const TimeAggregateObject& tao, double time, const Vec3& origin,
+                 const Vec3& direction) {
+  const std::vector<double>& times = tao.times();
+  const size_t i = size_t(std::upper_bound(times.begin(), times.end(), time) - times.begin()) - 1;
+  const double r = (time - times[i]) / (times[i + 1] - times[i]);
+  int count = 0;
+  for (const auto& t : tao.triangles()) {
+    Vec3 p[3];
+    for (int c = 0; c < 3; ++c)
+      p[c] = tao.position(int(i), t[c]) + r * (tao.position(int(i) + 1, t[c]) - tao.position(int(i), t[c]));
+    const glm::dmat3 m(p[1] - p[0], p[2] - p[0], -direction);
+    const Vec3 x = glm::inverse(m) * (origin - p[0]);  // (u, v, distance)
+    count += x[0] >= 0 && x[1] >= 0 && x[0] + x[1] <= 1 && x[2] > 0;
+  }
+  return count;
+}
+
+TEST(Traces, NoHolesWhereRaysPassEdgesAndVerticesAtSampleTimes) {
+  // Rays from an eye through points of edges (and vertices) of the sampled meshes, a hair to
+  // either side: there the triangles and patches of a TVE's boundary meet, and the float and
+  // double tests disagree on who is hit. At times in between, the segments covering a time
+  // must be as many as the mesh's crossings of the ray at that time: a TVE without its
+  // segment is a hole in the trace. A spinning rod (capped, so that rays graze the caps) and
+  // a wobbling sphere with poles.
+  const auto rod = test::sample_motion(test::cylinder(8, 4, 0.15, 3.0), uniform_sample_times(0.0, 1.0, 100),
+                                       [](const Vec3& p, double t) {
+                                         return test::rotate_z(Vec3(p.z - 0.3, p.y, -p.x), 2.5 * kPi * t * t);
+                                       });
+  const auto sphere = test::sample_motion(test::uv_sphere(12, 24, 1.5), uniform_sample_times(0.0, 1.0, 30),
+                                          [](const Vec3& p, double t) {
+                                            const double wobble = 1.0 + 0.08 * std::sin(5.0 * p.z + 8.0 * t);
+                                            return test::rotate_z(p * wobble, 1.5 * t) + Vec3(-1.0 + 2.0 * t, 0, 0);
+                                          });
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const auto& tao : {rod, sphere}) {
+    const TaoIntersector intersector(*tao);
+    const Vec3 eye(0.3, -0.2, 10.0);
+    int probes = 0, covered = 0;
+    for (int probe = 0; probe < 4000; ++probe) {
+      const int sample = 1 + int(unit(random) * (tao->sample_count() - 2));
+      const auto& edge = tao->edges()[size_t(unit(random) * tao->edge_count())];
+      const double s = probe % 4 == 0 ? 0.0 : unit(random);  // every fourth through a vertex
+      const Vec3 a = tao->position(sample, edge[0]), b = tao->position(sample, edge[1]);
+      const Vec3 point = a + s * (b - a);
+      const Vec3 aside = glm::normalize(glm::cross(b - a, point - eye));
+      const double offset = (int(probe / 4) % 3 - 1) * 1e-9;  // -1e-9, 0, 1e-9
+      const Vec3 direction = point + offset * aside - eye;
+      std::vector<TaoHit> hits;
+      intersector.intersect_all(eye, direction, 0.0, 1e30, hits);
+      const std::vector<TraceSegment> segments = build_trace_segments(*tao, hits, eye, direction);
+      // Times in the two intervals around the sample, away from every segment's ends.
+      for (int k = 0; k < 8; ++k) {
+        const int interval = sample - 1 + k % 2;
+        const double time = tao->times()[size_t(interval)] +
+                            (0.02 + 0.96 * unit(random)) * (tao->times()[size_t(interval) + 1] -
+                                                            tao->times()[size_t(interval)]);
+        int covering = 0;
+        bool at_an_end = false;
+        for (const TraceSegment& g : segments) {
+          at_an_end |= std::abs(g.time0 - time) < 1e-9 || std::abs(g.time1 - time) < 1e-9;
+          covering += g.time0 < time && time < g.time1;
+        }
+        if (at_an_end) continue;
+        const int crossings = crossings_at(*tao, time, eye, direction);
+        EXPECT_EQ(covering, crossings) << "sample " << sample << " edge " << edge[0] << "-"
+                                       << edge[1] << " s " << s << " offset " << offset
+                                       << " time " << time;
+        ++probes;
+        covered += crossings > 0;
+      }
+    }
+    EXPECT_GT(probes, 10000);
+    EXPECT_GT(covered, probes / 2);
+  }
 }
 
 TEST(Traces, OccludedFragmentsAreKeptAndMarked) {
