@@ -22,8 +22,6 @@ using impasto::bench::median_seconds;
 
 namespace {
 
-const double kPi = 3.14159265358979323846;
-
 Camera camera_looking_down_z(double distance, int width, int height) {
   BlenderCameraParams p;
   p.world_from_camera = Mat4(1.0);
@@ -190,13 +188,7 @@ int main(int argc, char** argv) {
   // Rod: 80 triangles spinning about an axis near its lower end, blur plus a crisp instant.
   Scene rod{camera_looking_down_z(10.0, width, height), {}, {}};
   {
-    const test::MeshData mesh = test::cylinder(8, 4, 0.15, 3.0);
-    rod.object.tao = test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 100),
-                                         [](const Vec3& p, double t) {
-                                           // Lie along x, lower end near the origin, spin about z.
-                                           const Vec3 along_x(p.z - 0.3, p.y, p.x);
-                                           return test::rotate_z(along_x, 2.5 * kPi * t * t);
-                                         });
+    rod.object.tao = test::spinning_rod(/*inside_out=*/true);
     rod.object.shader = shader({0.3, 0.5, 0.9});
     MotionEffect blur;
     blur.kind = MotionEffectKind::MotionBlur;

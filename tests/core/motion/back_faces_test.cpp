@@ -16,8 +16,6 @@
 namespace impasto {
 namespace {
 
-const double kPi = 3.14159265358979323846;
-
 std::shared_ptr<TimeAggregateObject> still(const test::MeshData& mesh) {
   return test::sample_motion(mesh, uniform_sample_times(0.0, 1.0, 3),
                              [](const Vec3& p, double) { return p; });
@@ -104,22 +102,13 @@ TEST(BackFaces, FromAnEyeTheSideSeenChangesWhenThePlaneMovesPastIt) {
   EXPECT_TRUE(faces_away_throughout(*translating(-0.5), 0, 0, rays_along({0, 1, 0}), 1));
 }
 
-// The spinning rod of scripts/bench motion, seen from z = 10.
-std::shared_ptr<TimeAggregateObject> spinning_rod(bool inside_out) {
-  return test::sample_motion(test::cylinder(8, 4, 0.15, 3.0), uniform_sample_times(0.0, 1.0, 100),
-                             [inside_out](const Vec3& p, double t) {
-                               const Vec3 along_x(p.z - 0.3, p.y, inside_out ? p.x : -p.x);
-                               return test::rotate_z(along_x, 2.5 * kPi * t * t);
-                             });
-}
-
 TEST(BackFaces, TableMarksTheTvesEveryRayFromTheEyeMeetsFromBehind) {
   // Against the side each ray from an oblique eye meets at 65 instants of each interval
   // (n(s) . (p0(s) - eye), the corners interpolated): a TVE marked as facing away is met from
   // behind at each; one met from behind at each by a clear margin is marked.
   const Vec4 eye(3.0, -2.0, 10.0, 1.0);
   for (bool inside_out : {false, true}) {
-    const auto tao = spinning_rod(inside_out);
+    const auto tao = test::spinning_rod(inside_out);
     const int orientation = solid_orientation(*tao);
     const BackFacingTves table(*tao, eye, orientation, 49, 98);
     int marked = 0, clear = 0;
@@ -160,7 +149,7 @@ TEST(BackFaces, SkippingRaysKeepEverySegmentOfTheTvesThatFaceThem) {
   // and those are about half of them.
   const Camera camera = test::camera_at({0, 0, 10}, 128, 72);
   for (bool inside_out : {false, true}) {
-    const auto tao = spinning_rod(inside_out);
+    const auto tao = test::spinning_rod(inside_out);
     const int orientation = solid_orientation(*tao);
     ASSERT_EQ(orientation, inside_out ? -1 : 1);
     const BackFacingTves table(*tao, camera.center_of_projection(), orientation, 49, 98);

@@ -490,21 +490,16 @@ int pixels_changed_by_skipping_back_faces(const Camera& camera, const std::vecto
   return changed;
 }
 
-TEST(MotionRenderer, SkippingHiddenBackFacesChangesOnlyPixelsWhereTheTraceHasAHole) {
+TEST(MotionRenderer, SkippingHiddenBackFacesChangesNoPixel) {
   // The rod of scripts/bench motion (a closed cylinder spinning about an axis near one end,
-  // blur plus an instant render), as built and inside out. A pixel may change only where the
-  // full trace has a hole (a TVE left without a segment when a hit near a sample-time edge is
-  // reported twice, a hair apart: the back face shows through it unless skipped), 8 of the
-  // 921,600 pixels at 1280 x 720 (6 inside out), none at 640 x 360; skipping a face that some
-  // ray sees would change thousands.
-  const Camera camera = test::camera_at({0, 0, 10}, 640, 360);
+  // blur plus an instant render), as built and inside out, at the bench's 1280 x 720: the
+  // back faces skipped are hidden wherever the trace has no hole, and it has none (before
+  // the traces were made hole-free, 8 pixels changed here); skipping a face that some ray
+  // sees would change thousands.
+  const Camera camera = test::camera_at({0, 0, 10}, 1280, 720);
   for (bool inside_out : {false, true}) {
     MotionObject rod;
-    rod.tao = test::sample_motion(test::cylinder(8, 4, 0.15, 3.0), uniform_sample_times(0.0, 1.0, 100),
-                                  [&](const Vec3& p, double t) {
-                                    const Vec3 along_x(p.z - 0.3, p.y, inside_out ? p.x : -p.x);
-                                    return test::rotate_z(along_x, 7.85 * t * t);
-                                  });
+    rod.tao = test::spinning_rod(inside_out);
     rod.shader = lit_shader();
     MotionEffect blur;
     blur.kind = MotionEffectKind::MotionBlur;
@@ -517,7 +512,7 @@ TEST(MotionRenderer, SkippingHiddenBackFacesChangesOnlyPixelsWhereTheTraceHasAHo
     int covered = 0;
     const int changed = pixels_changed_by_skipping_back_faces(camera, {rod}, covered);
     EXPECT_GT(covered, camera.width() * camera.height() / 4);
-    EXPECT_LE(changed, covered / 10000) << (inside_out ? "inside out" : "as built");
+    EXPECT_EQ(changed, 0) << (inside_out ? "inside out" : "as built");
   }
 }
 

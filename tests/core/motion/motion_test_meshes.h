@@ -1,6 +1,7 @@
 #pragma once
 // Meshes and motions shared by the motion tests and the motion benchmark.
 #include "base/vec.h"
+#include "motion/adaptive_sampling.h"
 #include "motion/time_aggregate_object.h"
 
 #include <array>
@@ -129,6 +130,17 @@ inline std::shared_ptr<TimeAggregateObject> sample_motion(
   }
   return std::make_shared<TimeAggregateObject>(times, samples, mesh.triangles, mesh.uvs,
                                                mesh.vertices);
+}
+
+// The spinning rod of scripts/bench motion: a capped cylinder of 80 triangles lying along x,
+// its lower end near the origin, turning about z by 2.5 pi t^2, 100 samples over [0, 1].
+// `inside_out` mirrors it in z (as the bench does), which turns the mesh inside out.
+inline std::shared_ptr<TimeAggregateObject> spinning_rod(bool inside_out) {
+  return sample_motion(cylinder(8, 4, 0.15, 3.0), uniform_sample_times(0.0, 1.0, 100),
+                       [inside_out](const Vec3& p, double t) {
+                         const Vec3 along_x(p.z - 0.3, p.y, inside_out ? p.x : -p.x);
+                         return rotate_z(along_x, 2.5 * 3.14159265358979323846 * t * t);
+                       });
 }
 
 }  // namespace impasto::test

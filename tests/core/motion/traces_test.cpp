@@ -248,10 +248,7 @@ TEST(Traces, NoHolesWhereRaysPassEdgesAndVerticesAtSampleTimes) {
   // must be as many as the mesh's crossings of the ray at that time: a TVE without its
   // segment is a hole in the trace. A spinning rod (capped, so that rays graze the caps) and
   // a wobbling sphere with poles.
-  const auto rod = test::sample_motion(test::cylinder(8, 4, 0.15, 3.0), uniform_sample_times(0.0, 1.0, 100),
-                                       [](const Vec3& p, double t) {
-                                         return test::rotate_z(Vec3(p.z - 0.3, p.y, -p.x), 2.5 * kPi * t * t);
-                                       });
+  const auto rod = test::spinning_rod(false);
   const auto sphere = test::sample_motion(test::uv_sphere(12, 24, 1.5), uniform_sample_times(0.0, 1.0, 30),
                                           [](const Vec3& p, double t) {
                                             const double wobble = 1.0 + 0.08 * std::sin(5.0 * p.z + 8.0 * t);
