@@ -211,8 +211,11 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   if (interval < c->first_sample || interval >= c->last_sample) return;
   const int first_triangle = tao.edge_triangle_start()[size_t(edge)];
   const int* const edge_triangles = tao.edge_triangles().data() + first_triangle;
-  const bool two_triangles = tao.edge_triangle_start()[size_t(edge) + 1] - first_triangle == 2;
-  // No lane would keep a hit: about half the patches of a closed mesh.
+  const int triangle_count = tao.edge_triangle_start()[size_t(edge) + 1] - first_triangle;
+  const bool two_triangles = triangle_count == 2;
+  // No lane would keep a hit: about half the patches of a closed mesh. (The edge's triangles at
+  // the samples next to a crossing are then left to Embree's test alone: there, the TVEs of
+  // the neighbouring interval still face away.)
   if (c->back_faces && two_triangles && c->back_faces->faces_away(edge_triangles[0], interval) &&
       c->back_faces->faces_away(edge_triangles[1], interval))
     return;
@@ -232,7 +235,7 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
       if (r > kNearSample && r < 1.0 - kNearSample) continue;
       const int sample = r < 0.5 ? interval : interval + 1;
       if (sample < l.first_sample || sample > l.last_sample) continue;
-      for (int j = 0; j < (two_triangles ? 2 : 1); ++j) {
+      for (int j = 0; j < triangle_count; ++j) {
         double u, v, distance;
         if (double_precision_hit(tao, sample, edge_triangles[j], l.ray->origin, l.ray->direction,
                                  u, v, distance) &&
