@@ -52,7 +52,6 @@ class BackFacingTves {
     if (interval < first_interval_ || interval > last_interval_) return false;
     return away_[size_t(interval - first_interval_) * size_t(triangle_count_) + size_t(triangle)] != 0;
   }
-  size_t memory_bytes() const { return away_.capacity(); }
 
  private:
   int triangle_count_, first_interval_, last_interval_;

@@ -303,8 +303,6 @@ void MotionRenderer::prepare() {
                                                  orientation, needed_intervals_[k].first,
                                                  needed_intervals_[k].second));
   }
-  back_faces_of_object_.clear();
-  for (const auto& b : back_faces_) back_faces_of_object_.push_back(b.get());
   effect_masks_.clear();
   effect_triangles_.clear();
   for (const MotionObject& o : objects_)
@@ -425,7 +423,7 @@ void trace_objects(const Camera& camera,
                    const std::vector<std::unique_ptr<TaoIntersector>>& intersectors,
                    const Vec2* pixels, const std::vector<std::pair<int, int>>* const* intervals,
                    int count, std::vector<std::vector<TaoHit>>* const* hits,
-                   const BackFacingTves* const* back_faces = nullptr) {
+                   const std::vector<std::unique_ptr<BackFacingTves>>* back_faces = nullptr) {
   TaoRay rays[TaoIntersector::kPacketRays];
   for (int i = 0; i < count; ++i) {
     Vec3 origin, direction;
@@ -437,7 +435,7 @@ void trace_objects(const Camera& camera,
     std::vector<TaoHit>* object_hits[TaoIntersector::kPacketRays];
     for (int i = 0; i < count; ++i) {
       std::tie(rays[i].first_interval, rays[i].last_interval) = (*intervals[i])[k];
-      rays[i].back_faces = back_faces ? back_faces[k] : nullptr;
+      rays[i].back_faces = back_faces ? (*back_faces)[k].get() : nullptr;
       object_hits[i] = &(*hits[i])[k];
       object_hits[i]->clear();
     }
@@ -679,7 +677,7 @@ void MotionRenderer::packet_fragments(const Vec2* pixels, const MotionPixelNeeds
     intervals[i] = &needs[i]->intervals;
     hits[i] = &b.hits[i];
   }
-  trace_objects(camera_, intersectors_, pixels, intervals, count, hits, back_faces_of_object_.data());
+  trace_objects(camera_, intersectors_, pixels, intervals, count, hits, &back_faces_);
   for (int i = 0; i < count; ++i) {
     const MotionPixelNeeds& n = *needs[i];
     RayWorkspace& w = b.ray;

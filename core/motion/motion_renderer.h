@@ -127,11 +127,10 @@ class MotionRenderer {
   std::vector<unsigned> object_fields_;  // per object: the TraceField bits its effects read
   int rays_per_side_ = 1;
   std::vector<std::unique_ptr<TaoIntersector>> intersectors_;
-  // Per object (built by prepare()): the TVEs that face away from the camera, or null where
-  // none is skipped (MotionRenderSettings::skip_hidden_back_faces); the same as plain
-  // pointers, the rays' TaoRay::back_faces.
+  // Per object (built by prepare()): the TVEs that face away from the camera, the rays'
+  // TaoRay::back_faces, or null where none is skipped
+  // (MotionRenderSettings::skip_hidden_back_faces).
   std::vector<std::unique_ptr<BackFacingTves>> back_faces_;
-  std::vector<const BackFacingTves*> back_faces_of_object_;
   // Per effect of every object in order (built by prepare()): window-sized bytes, 1 where the
   // effect can emit (speed lines: near the screen paths of the triangles around its seeds), or
   // empty for an effect that may emit anywhere. Other pixels skip the effect and the times only

@@ -1,6 +1,7 @@
 #include "motion/tao_intersector.h"
 
 #include "motion/bilinear_patch.h"
+#include "motion/ray_triangle.h"
 
 #include <embree3/rtcore.h>
 
@@ -64,23 +65,12 @@ bool count_embree_bytes(void* user, ssize_t bytes, bool /*post*/) {
   return true;
 }
 
-// Möller–Trumbore in double precision: the ray's hit with triangle f of `sample`, (u, v) the
-// weights of its corners 1 and 2 (the point may lie outside); false when the ray is parallel
-// to the triangle's plane.
+// The ray's hit with triangle f of `sample` (ray_triangle_hit).
 bool double_precision_hit(const TimeAggregateObject& tao, int sample, int f, const Vec3& origin,
                           const Vec3& direction, double& u, double& v, double& distance) {
   const auto& t = tao.triangles()[size_t(f)];
-  const Vec3& p0 = tao.position(sample, t[0]);
-  const Vec3 e1 = tao.position(sample, t[1]) - p0, e2 = tao.position(sample, t[2]) - p0;
-  const Vec3 pv = glm::cross(direction, e2);
-  const double det = glm::dot(e1, pv);
-  if (det == 0.0) return false;
-  const Vec3 tv = origin - p0;
-  const Vec3 qv = glm::cross(tv, e1);
-  u = glm::dot(tv, pv) / det;
-  v = glm::dot(direction, qv) / det;
-  distance = glm::dot(e2, qv) / det;
-  return true;
+  return ray_triangle_hit(origin, direction, tao.position(sample, t[0]), tao.position(sample, t[1]),
+                          tao.position(sample, t[2]), u, v, distance);
 }
 
 // From the hit (u, v, distance) of the ray with `triangle` of `sample` (double_precision_hit),

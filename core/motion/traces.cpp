@@ -1,5 +1,7 @@
 #include "motion/traces.h"
 
+#include "motion/ray_triangle.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -45,13 +47,8 @@ bool ray_meets_triangle_at(const TimeAggregateObject& tao, int f, int interval, 
     const Vec3& a = tao.position(interval, t[c]);
     p[c] = a + r * (tao.position(interval + 1, t[c]) - a);
   }
-  // Möller–Trumbore.
-  const Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
-  const Vec3 pv = glm::cross(direction, e2);
-  const double det = glm::dot(e1, pv);
-  if (det == 0.0) return false;  // the ray lies in the triangle's plane
-  const Vec3 tv = origin - p[0];
-  const double u = glm::dot(tv, pv) / det, v = glm::dot(direction, glm::cross(tv, e1)) / det;
+  double u, v, distance;
+  if (!ray_triangle_hit(origin, direction, p[0], p[1], p[2], u, v, distance)) return false;
   return u >= 0.0 && v >= 0.0 && u + v <= 1.0;
 }
 
