@@ -138,6 +138,13 @@ void record_triangle_hit(const TimeAggregateObject& tao, const RayLane& l, int s
       {distance, tao.times()[size_t(sample)], sample, triangle, false, back_facing, u, v});
 }
 
+// The packet ray (its index in intersect_packet's packet, which it stores as the ray's id) of
+// a callback's lane: Embree calls back with the packet it was given only where the CPU runs
+// packets of that size natively (16: AVX-512); elsewhere it splits and regroups the rays.
+unsigned packet_ray(const RTCRayN* rays, unsigned lanes, unsigned lane) {
+  return RTCRayN_id(const_cast<RTCRayN*>(rays), lanes, lane);
+}
+
 // Triangle hits reported by Embree (its float test is watertight) are recomputed in double
 // precision, recorded, and rejected so that traversal goes on.
 void triangle_filter(const RTCFilterFunctionNArguments* args) {
@@ -146,7 +153,7 @@ void triangle_filter(const RTCFilterFunctionNArguments* args) {
   for (unsigned lane = 0; lane < args->N; ++lane) {
     if (args->valid[lane] == 0) continue;
     args->valid[lane] = 0;  // never accept: every primitive along the ray must be visited
-    const RayLane& l = c->lanes[lane];
+    const RayLane& l = c->lanes[packet_ray(args->ray, args->N, lane)];
     const int sample = c->chunk_first_sample + int(RTCHitN_geomID(args->hit, args->N, lane));
     if (sample < l.first_sample || sample > l.last_sample) continue;
     int triangle = int(RTCHitN_primID(args->hit, args->N, lane));
@@ -213,15 +220,18 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   PatchLaneHits found;
   if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, c->ray_count, found)) return;
   const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
+  const RTCRayN* const rays = RTCRayHitN_RayN(args->rayhit, args->N);
   for (unsigned lane = 0; lane < args->N; ++lane) {
-    const RayLane& l = c->lanes[lane];
-    if (args->valid[lane] == 0 || interval < l.first_sample || interval >= l.last_sample) continue;
-    if (found.count[lane] == 0) continue;
+    if (args->valid[lane] == 0) continue;
+    const unsigned ray = packet_ray(rays, args->N, lane);
+    const RayLane& l = c->lanes[ray];
+    if (interval < l.first_sample || interval >= l.last_sample) continue;
+    if (found.count[ray] == 0) continue;
     // A crossing of the swept edge within a hair of a sample time lies next to the edge's
     // triangles at that sample, which Embree's float test may miss where double precision has
     // the ray meet them (at a silhouette, it misses both): they are tested here too.
-    for (int k = 0; k < found.count[lane]; ++k) {
-      const double r = found.r[k][lane];
+    for (int k = 0; k < found.count[ray]; ++k) {
+      const double r = found.r[k][ray];
       if (r > kNearSample && r < 1.0 - kNearSample) continue;
       const int sample = r < 0.5 ? interval : interval + 1;
       if (sample < l.first_sample || sample > l.last_sample) continue;
@@ -240,9 +250,9 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
       if (first_away && second_away) continue;
       back_facing = uint8_t(first_away | second_away << 1);
     }
-    for (int k = 0; k < found.count[lane]; ++k)
-      l.hits->push_back({found.distance[k][lane], t0 + found.r[k][lane] * (t1 - t0),  // Eq. 5.3
-                         interval, edge, true, back_facing, found.r[k][lane], found.s[k][lane]});
+    for (int k = 0; k < found.count[ray]; ++k)
+      l.hits->push_back({found.distance[k][ray], t0 + found.r[k][ray] * (t1 - t0),  // Eq. 5.3
+                         interval, edge, true, back_facing, found.r[k][ray], found.s[k][ray]});
   }
 }
 
@@ -424,8 +434,10 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
       packet.ray.dir_x[i] = float(ray.direction.x);
       packet.ray.dir_y[i] = float(ray.direction.y);
       packet.ray.dir_z[i] = float(ray.direction.z);
+      // Embree honours `valid` only where it runs 16-ray packets natively: elsewhere a ray is
+      // inactive when its tnear exceeds its tfar.
       packet.ray.tnear[i] = embree_tnear(ray);
-      packet.ray.tfar[i] = embree_tfar(ray);
+      packet.ray.tfar[i] = valid[i] ? embree_tfar(ray) : -std::numeric_limits<float>::infinity();
       packet.ray.time[i] = 0.0f;
       packet.ray.mask[i] = 0xffffffffu;
       packet.ray.id[i] = unsigned(i);
