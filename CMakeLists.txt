@@ -3,7 +3,7 @@ project(impasto VERSION 0.1.0 LANGUAGES CXX)
 
 # impasto: painterly 3D animation for Blender.
 #   impasto_core     C++17 library, knows nothing of Blender (core/)
-#   _impasto         pybind11 module for the Python that Blender runs (python_bindings/)
+#   _impasto_pyXY    the pybind11 module _impasto for each Python in IMPASTO_PYTHONS
 #   impasto_tests    one GoogleTest executable, run by ctest (tests/core/)
 #   impasto_bench_*  benchmarks (tests/bench/), run by scripts/bench NAME
 #   addon            the add-on folder Blender loads: build/blender_scripts/addons/impasto
@@ -58,10 +58,10 @@ if(IMPASTO_BENCH)
 endif()
 
 if(IMPASTO_PYTHON)
-  # Blender embeds Debian's /usr/bin/python3; build the module for exactly that interpreter.
-  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python that Blender runs")
-  find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
-  find_package(pybind11 CONFIG REQUIRED)
+  # Debian's Blender embeds Debian's /usr/bin/python3; PyPI's bpy runs in the Python its wheel
+  # is built for (scripts/common.sh lists them: bpy 4.5 on 3.11, 5.x on 3.13).
+  set(IMPASTO_PYTHONS /usr/bin/python3 CACHE STRING
+      "Python interpreters to build the _impasto module for (a ;-list, one per minor version)")
   add_subdirectory(python_bindings)
   add_subdirectory(blender_addon)
 endif()

@@ -25,7 +25,7 @@ import tempfile
 import bpy
 import numpy as np
 
-from impasto import api
+from impasto import api, compat
 
 YELLOW, RED, PURPLE, BLUE = (0.95, 0.8, 0.1), (0.85, 0.12, 0.08), (0.45, 0.12, 0.6), (0.1, 0.3, 0.9)
 FONT = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
@@ -61,8 +61,7 @@ def build_scene():
     scene.render.engine = 'IMPASTO'
     scene.render.resolution_x, scene.render.resolution_y = 360, 300
     scene.render.film_transparent = False
-    scene.world = bpy.data.worlds.new("Paper")
-    scene.world.color = (0.92, 0.9, 0.85)
+    scene.world = compat.new_plain_world("Paper", (0.92, 0.9, 0.85))
     scene.view_settings.view_transform = 'Standard'  # the paint colours as given
     camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     scene.collection.objects.link(camera)

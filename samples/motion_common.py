@@ -11,6 +11,7 @@ import bmesh
 import bpy
 import numpy as np
 
+from impasto import compat
 from impasto.motion import operators as motion_operators
 
 FONT = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
@@ -33,8 +34,7 @@ def empty_scene(width, height, scale=100):
     scene.render.film_transparent = True
     scene.render.dither_intensity = 0.0
     scene.view_settings.view_transform = 'Standard'
-    world = bpy.data.worlds.new("World")
-    world.color = (0.12, 0.12, 0.14)  # the ambient light of SHADE
+    world = compat.new_plain_world("World", (0.12, 0.12, 0.14))  # the ambient light of SHADE
     scene.world = world
     camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     scene.collection.objects.link(camera)
@@ -58,8 +58,7 @@ def striped_material(name, color_a, color_b, stripes=8):
     image.pixels.foreach_set(np.broadcast_to(rgba, (height, width, 4)).astype(np.float32).ravel())
     image.pack()
     material = bpy.data.materials.new(name)
-    material.use_nodes = True
-    tree = material.node_tree
+    tree = compat.material_node_tree(material)
     node = tree.nodes.new("ShaderNodeTexImage")
     node.image = image
     tree.links.new(node.outputs["Color"], tree.nodes["Principled BSDF"].inputs["Base Color"])
@@ -68,8 +67,8 @@ def striped_material(name, color_a, color_b, stripes=8):
 
 def plain_material(name, color):
     material = bpy.data.materials.new(name)
-    material.use_nodes = True
-    material.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (*color, 1.0)
+    principled = compat.material_node_tree(material).nodes["Principled BSDF"]
+    principled.inputs["Base Color"].default_value = (*color, 1.0)
     return material
 
 
@@ -97,7 +96,7 @@ def linear_keys(obj, path, values_by_frame, interpolation='LINEAR'):
     for frame, value in values_by_frame.items():
         setattr(obj, path, value)
         obj.keyframe_insert(path, frame=frame)
-    for fcurve in obj.animation_data.action.fcurves:
+    for fcurve in compat.action_fcurves(obj):
         if fcurve.data_path == path:
             for point in fcurve.keyframe_points:
                 point.interpolation = interpolation

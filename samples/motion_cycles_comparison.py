@@ -23,6 +23,7 @@ import time
 import bpy
 import numpy as np
 
+from impasto import compat
 from impasto.motion import operators as motion_operators
 
 
@@ -44,8 +45,7 @@ def checker_material():
                              .astype(np.float32).ravel())
     image.pack()
     material = bpy.data.materials.new("Checker")
-    material.use_nodes = True
-    tree = material.node_tree
+    tree = compat.material_node_tree(material)
     tree.nodes.remove(tree.nodes["Principled BSDF"])
     diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")  # Lambert, as SHADE
     tree.links.new(diffuse.outputs["BSDF"], tree.nodes["Material Output"].inputs["Surface"])
@@ -64,8 +64,7 @@ def build_scene(width, height, reset=True):
     scene.render.resolution_percentage = 100
     scene.render.film_transparent = True
     scene.view_settings.view_transform = 'Standard'
-    world = bpy.data.worlds.new("World")
-    world.color = (0.15, 0.15, 0.15)
+    world = compat.new_plain_world("World", (0.15, 0.15, 0.15))
     scene.world = world
     camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     scene.collection.objects.link(camera)
@@ -87,14 +86,14 @@ def build_scene(width, height, reset=True):
     for frame, x in ((1, -2.5), (11, 2.5)):
         square.location = (x, 0.0, 0.0)
         square.keyframe_insert("location", frame=frame)
-    for fcurve in square.animation_data.action.fcurves:
+    for fcurve in compat.action_fcurves(square):
         for point in fcurve.keyframe_points:
             point.interpolation = 'LINEAR'
     scene.frame_set(6)
     # Cycles: a 1-frame box shutter centred on the frame, no denoising, a box pixel filter.
     scene.render.use_motion_blur = True
     scene.render.motion_blur_shutter = 1.0
-    scene.cycles.motion_blur_position = 'CENTER'
+    compat.motion_blur_settings(scene).motion_blur_position = 'CENTER'
     scene.cycles.use_denoising = False
     scene.cycles.filter_width = 1.0
     scene.cycles.pixel_filter_type = 'BOX'

@@ -24,7 +24,7 @@ import numpy as np
 from mathutils import Vector
 
 import impasto
-from impasto import api
+from impasto import api, compat
 from impasto.export.camera import camera_from_object
 from impasto.paint import canvas_cache
 from impasto.paint.operators import embed
@@ -449,8 +449,7 @@ def main(argv=None):
     scene.render.film_transparent = False
     scene.render.image_settings.file_format = 'PNG'
     scene.view_settings.view_transform = 'Standard'
-    scene.world = bpy.data.worlds.new("Canvas")
-    scene.world.color = (0.30, 0.26, 0.19)
+    scene.world = compat.new_plain_world("Canvas", (0.30, 0.26, 0.19))
 
     proxy = make_proxy(scene)
     cameras = {name: add_camera(scene, name.replace("_", " ").title(), location)

@@ -18,7 +18,7 @@ import bpy
 import numpy as np
 from mathutils import Vector
 
-from impasto import api
+from impasto import api, compat
 
 HEAD_CENTER = Vector((0.0, 0.0, 0.1))
 LIGHT_DIRECTION = np.array((-0.5, -0.6, 0.62)) / np.linalg.norm((-0.5, -0.6, 0.62))
@@ -164,7 +164,7 @@ def add_turntable(scene):
     pivot.keyframe_insert("rotation_euler", index=2, frame=1)
     pivot.rotation_euler.z = 2.0 * math.pi
     pivot.keyframe_insert("rotation_euler", index=2, frame=25)  # frame 25 = frame 1 again
-    for fcurve in pivot.animation_data.action.fcurves:
+    for fcurve in compat.action_fcurves(pivot):
         for key in fcurve.keyframe_points:
             key.interpolation = 'LINEAR'
     camera = add_camera(scene, "Turntable camera", (0.0, -7.0, 0.3), parent=pivot)
@@ -187,8 +187,7 @@ def main():
     scene.render.film_transparent = False
     scene.render.image_settings.file_format = 'PNG'
     scene.view_settings.view_transform = 'Standard'
-    scene.world = bpy.data.worlds.new("Canvas")
-    scene.world.color = (0.30, 0.26, 0.19)
+    scene.world = compat.new_plain_world("Canvas", (0.30, 0.26, 0.19))
     scene.frame_start, scene.frame_end = 1, 24
 
     proxy = make_proxy()

@@ -19,7 +19,7 @@ import sys
 import bpy
 import numpy as np
 
-from impasto import api
+from impasto import api, compat
 from impasto.animation import configuration, temporal
 
 BEND = math.radians(100)  # the elbow's bend at the middle of the animation
@@ -94,8 +94,7 @@ def build_scene(out):
     scene.frame_start, scene.frame_end = 1, 48
     scene.render.image_settings.file_format = 'PNG'
     scene.render.filepath = os.path.join(out, "frames", "####")
-    world = bpy.data.worlds.new("Paper")
-    world.color = (0.93, 0.9, 0.82)
+    world = compat.new_plain_world("Paper", (0.93, 0.9, 0.82))
     scene.world = world
     camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     scene.collection.objects.link(camera)

@@ -1,12 +1,9 @@
 // impasto viewport splats: brush alpha x splat alpha, written premultiplied for
 // ALPHA_PREMULT blending (splats are drawn back to front).
-uniform sampler2DArray brushes;  // one brush alpha texture per layer (red channel)
-
-in vec2 brush_uv;
-in vec4 splat_color_alpha;
-flat in float splat_brush_layer;
-
-out vec4 fragment_color;
+// The interface is declared in draw/viewport.py (GPUShaderCreateInfo):
+//   sampler  sampler2DArray brushes          one brush alpha texture per layer (red channel)
+//   in       brush_uv, splat_color_alpha, flat splat_brush_layer
+//   out      vec4 fragment_color
 
 void main()
 {

@@ -11,24 +11,30 @@ import sys
 _package_dir = os.path.dirname(os.path.abspath(__file__))
 
 
+def _python_of(module_file):
+    """'3.11' for _impasto.cpython-311-x86_64-linux-gnu.so, None for an untagged name."""
+    tag = module_file.split(".")[1] if module_file.count(".") >= 2 else ""
+    digits = tag[len("cpython-"):].split("-")[0] if tag.startswith("cpython-") else ""
+    return f"{digits[0]}.{digits[1:]}" if len(digits) >= 2 else None
+
+
 def _describe_import_failure(error):
     running = f"{sys.version_info.major}.{sys.version_info.minor}"
-    candidates = sorted(glob.glob(os.path.join(_package_dir, "_impasto*.so")) +
+    candidates = sorted(os.path.basename(path) for path in
+                        glob.glob(os.path.join(_package_dir, "_impasto*.so")) +
                         glob.glob(os.path.join(_package_dir, "_impasto*.pyd")))
     if not candidates:
         return (f"impasto's core module _impasto is missing from {_package_dir}; build it with "
                 "'cmake --build build --target addon' and point BLENDER_USER_SCRIPTS at "
-                "build/blender_scripts")
-    for path in candidates:
-        name = os.path.basename(path)
-        # Extension modules are tagged like _impasto.cpython-311-x86_64-linux-gnu.so.
-        tag = name.split(".")[1] if name.count(".") >= 2 else ""
-        if tag.startswith("cpython-") and tag[8:].split("-")[0] != running.replace(".", ""):
-            digits = tag[8:].split("-")[0]
-            built_for = f"{digits[0]}.{digits[1:]}" if digits else "another Python"
-            return (f"impasto's core module was built for Python {built_for} ({name}), "
-                    f"Blender runs Python {running}; rebuild it for Python {running}")
-    return f"impasto's core module {os.path.basename(candidates[0])} cannot be imported: {error}"
+                "build/blender_scripts, or install an add-on package that holds it")
+    built_for = sorted({_python_of(name) for name in candidates} - {None},
+                       key=lambda version: tuple(map(int, version.split("."))))
+    if built_for and running not in built_for:
+        return (f"impasto's core module was built for Python {' and '.join(built_for)} "
+                f"({', '.join(candidates)}), this Blender runs Python {running}; rebuild it for "
+                f"Python {running} (cmake -DIMPASTO_PYTHONS=...) or use a Blender whose Python "
+                f"is {' or '.join(built_for)}")
+    return f"impasto's core module {candidates[0]} cannot be imported: {error}"
 
 
 try:

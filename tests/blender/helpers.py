@@ -5,7 +5,7 @@ import os
 import bpy
 import numpy as np
 
-from impasto import api
+from impasto import api, compat
 
 
 def add_camera(scene, location=(0.0, -5.0, 0.0), rotation=(math.pi / 2, 0.0, 0.0),
@@ -67,14 +67,10 @@ def write_depth_with_compositor(scene, directory):
     """Adds a File Output node writing the Depth pass as a float EXR into `directory`;
     returns the path it writes for the current frame."""
     scene.view_layers[0].use_pass_z = True
-    scene.use_nodes = True
-    tree = scene.node_tree
+    tree = compat.compositor_node_tree(scene)
     render_layers = next(node for node in tree.nodes if node.type == 'R_LAYERS')
-    file_output = tree.nodes.new("CompositorNodeOutputFile")
-    file_output.base_path = directory
-    file_output.format.file_format = 'OPEN_EXR'
+    file_output, file_input, path_of_frame = compat.add_file_output(tree, directory, "depth_")
     file_output.format.color_depth = '32'
     file_output.format.color_mode = 'RGB'
-    file_output.file_slots[0].path = "depth_"
-    tree.links.new(render_layers.outputs["Depth"], file_output.inputs[0])
-    return os.path.join(directory, f"depth_{scene.frame_current:04d}.exr")
+    tree.links.new(render_layers.outputs["Depth"], file_input)
+    return path_of_frame(scene.frame_current)

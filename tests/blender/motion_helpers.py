@@ -2,6 +2,7 @@
 import bpy
 import numpy as np
 
+from impasto import compat
 from impasto.motion import operators as motion_operators
 
 # 160 px across 3.6 units at depth 5 (50 mm lens, 36 mm sensor): px per unit at y = 0.
@@ -21,8 +22,8 @@ def add_square(scene, name="Square", size=1.0, y=0.0, color=(0.2, 0.6, 0.9), sub
     obj = bpy.data.objects.new(name, mesh)
     scene.collection.objects.link(obj)
     material = bpy.data.materials.new(name)
-    material.use_nodes = True
-    material.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (*color, 1.0)
+    principled = compat.material_node_tree(material).nodes["Principled BSDF"]
+    principled.inputs["Base Color"].default_value = (*color, 1.0)
     mesh.materials.append(material)
     return obj
 
@@ -32,7 +33,7 @@ def animate_location(obj, keys):
     for frame, location in keys.items():
         obj.location = location
         obj.keyframe_insert("location", frame=frame)
-    for fcurve in obj.animation_data.action.fcurves:
+    for fcurve in compat.action_fcurves(obj):
         for point in fcurve.keyframe_points:
             point.interpolation = 'LINEAR'
 
@@ -43,8 +44,7 @@ def add_effect(obj, kind, **settings):
 
 def plain_world(scene, ambient=1.0):
     """A world whose colour is the ambient light (and background when not transparent)."""
-    world = bpy.data.worlds.new("World")
-    world.color = (ambient, ambient, ambient)
+    world = compat.new_plain_world("World", (ambient, ambient, ambient))
     scene.world = world
     return world
 

@@ -1,12 +1,13 @@
 """Bad input gives clear messages, degenerate strokes still render, nothing crashes."""
 import math
 import os
+import sys
 
 import bpy
 import numpy as np
 import pytest
 
-from impasto import api, core_module, layer_mesh
+from impasto import api, compat, core_module, layer_mesh
 from impasto.export import brushes as brush_export
 from helpers import add_camera, random_strokes, render_to
 
@@ -137,8 +138,7 @@ def test_empty_scene_renders_background(scene, tmp_path):
     add_camera(scene)
     assert np.all(render_to(scene, str(tmp_path / "empty.exr")) == 0.0)
     scene.render.film_transparent = False
-    world = bpy.data.worlds.new("World")
-    world.color = (0.2, 0.4, 0.6)
+    world = compat.new_plain_world("World", (0.2, 0.4, 0.6))
     scene.world = world
     pixels = render_to(scene, str(tmp_path / "empty_world.exr"))
     np.testing.assert_allclose(pixels.reshape(-1, 4) - (0.2, 0.4, 0.6, 1.0), 0.0, atol=1e-6)
@@ -151,10 +151,14 @@ def test_empty_layer_renders_background(scene, tmp_path):
 
 
 def test_core_built_for_another_python_is_explained(tmp_path, monkeypatch):
-    (tmp_path / "_impasto.cpython-312-x86_64-linux-gnu.so").write_bytes(b"")
+    running = f"{sys.version_info.major}.{sys.version_info.minor}"
+    for other in ("3.9", "3.10"):
+        tag = other.replace(".", "")
+        (tmp_path / f"_impasto.cpython-{tag}-x86_64-linux-gnu.so").write_bytes(b"")
     monkeypatch.setattr(core_module, "_package_dir", str(tmp_path))
     message = core_module._describe_import_failure(ImportError("No module named _impasto"))
-    assert "built for Python 3.12" in message and "Blender runs Python 3.11" in message
+    assert "built for Python 3.9 and 3.10" in message
+    assert f"this Blender runs Python {running}" in message
 
 
 def test_missing_core_is_explained(tmp_path, monkeypatch):

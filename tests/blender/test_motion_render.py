@@ -4,7 +4,7 @@ import bpy
 import numpy as np
 import pytest
 
-from impasto import api
+from impasto import api, compat
 from impasto.motion import export as motion_export
 from impasto.motion import weights
 from helpers import add_camera, read_image, render_to, write_depth_with_compositor
@@ -201,7 +201,7 @@ def test_skipping_hidden_back_faces_changes_no_pixel_of_a_spinning_cube(scene, t
     bpy.ops.mesh.primitive_cube_add(size=0.8)
     cube = bpy.context.active_object
     material = bpy.data.materials.new("Cube")
-    material.use_nodes = True
+    compat.material_node_tree(material)
     cube.data.materials.append(material)
     for frame, angle in {1: 0.0, 21: 3.0}.items():
         cube.rotation_euler = (0.4, angle, 0.2)

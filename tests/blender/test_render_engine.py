@@ -3,7 +3,7 @@ import bpy
 import numpy as np
 import pytest
 
-from impasto import api
+from impasto import api, compat
 from helpers import add_camera, read_image, render_to, write_depth_with_compositor
 
 STROKE_COLOR = (0.9, 0.2, 0.1)
@@ -65,8 +65,7 @@ def test_border_renders_only_its_window(scene, tmp_path, crop):
 def test_film_transparent_or_world_colour(scene, tmp_path):
     add_camera(scene)
     add_wall_of_strokes(scene)
-    world = bpy.data.worlds.new("World")
-    world.color = (0.1, 0.3, 0.5)
+    world = compat.new_plain_world("World", (0.1, 0.3, 0.5))
     scene.world = world
     transparent = render_to(scene, str(tmp_path / "transparent.exr"))
     assert np.all(transparent[0, 0] == 0.0)
@@ -109,8 +108,8 @@ def test_depth_pass_holds_painted_depth(scene, tmp_path):
 
 def test_depth_pass_is_registered_for_the_compositor(scene):
     scene.view_layers[0].use_pass_z = True
-    scene.use_nodes = True
-    render_layers = next(node for node in scene.node_tree.nodes if node.type == 'R_LAYERS')
+    tree = compat.compositor_node_tree(scene)
+    render_layers = next(node for node in tree.nodes if node.type == 'R_LAYERS')
     assert render_layers.outputs["Depth"].enabled
 
 

@@ -70,6 +70,13 @@ def add_driver(driven_id, data_path, scene, index=-1):
     name = key_set_name(f"{data_path}[{index}]")
     fcurve = driven_id.driver_add(data_path, index) if index >= 0 else \
         driven_id.driver_add(data_path)
+    # The driver's value is the property's value: no keyframes (Blender 5 gives a new driver
+    # F-curve the keys (0, 0) and (1, 1), whose evaluation snaps values within 1e-4 of a key
+    # onto it) and no modifiers.
+    while fcurve.keyframe_points:
+        fcurve.keyframe_points.remove(fcurve.keyframe_points[0])
+    while fcurve.modifiers:
+        fcurve.modifiers.remove(fcurve.modifiers[0])
     driver = fcurve.driver
     driver.type = 'SCRIPTED'
     driver.use_self = True

@@ -54,6 +54,28 @@ def read_shader_sources():
                        f"{' and '.join(_SHADER_DIRS)}")
 
 
+def create_splat_shader():
+    """The splat shader, its interface declared here and its GLSL read from shaders/ (the
+    create-info form is the one that every GPU back-end accepts: OpenGL, Vulkan, Metal)."""
+    vertex_source, fragment_source = read_shader_sources()
+    interface = gpu.types.GPUStageInterfaceInfo("impasto_splat_interface")
+    interface.smooth('VEC2', "brush_uv")
+    interface.smooth('VEC4', "splat_color_alpha")
+    interface.flat('FLOAT', "splat_brush_layer")
+    info = gpu.types.GPUShaderCreateInfo()
+    info.push_constant('VEC2', "viewport_size")
+    info.sampler(0, 'FLOAT_2D_ARRAY', "brushes")
+    info.vertex_in(0, 'VEC2', "position")
+    info.vertex_in(1, 'VEC2', "uv")
+    info.vertex_in(2, 'VEC4', "color_alpha")
+    info.vertex_in(3, 'FLOAT', "brush_layer")
+    info.vertex_out(interface)
+    info.fragment_out(0, 'VEC4', "fragment_color")
+    info.vertex_source(vertex_source)
+    info.fragment_source(fragment_source)
+    return gpu.shader.create_from_info(info)
+
+
 def resample_alpha(alpha, size):
     """Bilinear resampling of an (H, W) alpha image to (size, size), texel centres aligned."""
     height, width = alpha.shape
@@ -203,9 +225,8 @@ def register():
     if bpy.app.background:
         return
     try:
-        vertex_source, fragment_source = read_shader_sources()
-        _state.shader = gpu.types.GPUShader(vertex_source, fragment_source)
-    except Exception as error:  # GPUShader raises a plain Exception on compile errors
+        _state.shader = create_splat_shader()
+    except Exception as error:  # shader creation raises a plain Exception on compile errors
         print(f"impasto: viewport drawing disabled: {error}")
         return
     _state.handle = bpy.types.SpaceView3D.draw_handler_add(draw_strokes, (), 'WINDOW',

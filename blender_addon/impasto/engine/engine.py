@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import core_module
 from ..export import camera as camera_export
+from ..export import world as world_export
 from ..export import brushes as brush_export
 from ..export import strokes as stroke_export
 from ..motion import export as motion_export
@@ -52,10 +53,7 @@ def background_color(scene):
     world colour (black without a world), opaque."""
     if scene.render.film_transparent:
         return (0.0, 0.0, 0.0, 0.0)
-    if scene.world is None:
-        return (0.0, 0.0, 0.0, 1.0)
-    red, green, blue = scene.world.color
-    return (red, green, blue, 1.0)
+    return (*world_export.world_color(scene.world), 1.0)
 
 
 class IMPASTO_RenderEngine(bpy.types.RenderEngine):

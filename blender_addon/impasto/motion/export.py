@@ -12,7 +12,8 @@ import math
 import bpy
 import numpy as np
 
-from .. import core_module
+from .. import compat, core_module
+from ..export import world as world_export
 from . import weights
 
 
@@ -246,7 +247,7 @@ def base_color(obj):
         obj.material_slots[0].material if obj.material_slots else None)
     if material is None:
         return (0.8, 0.8, 0.8), None
-    if material.use_nodes and material.node_tree is not None:
+    if compat.material_uses_nodes(material):
         for node in material.node_tree.nodes:
             if node.type not in {'BSDF_PRINCIPLED', 'BSDF_DIFFUSE'}:
                 continue
@@ -292,7 +293,7 @@ def shader_arrays(obj, depsgraph, scene):
     """(base colour, texture or None, ambient, lights) of SHADE: the base colour (or texture)
     lit by the lights, the world colour as ambient."""
     color, texture = base_color(obj)
-    ambient = tuple(scene.world.color[:3]) if scene.world is not None else (0.0, 0.0, 0.0)
+    ambient = world_export.world_color(scene.world)
     target = np.array(obj.evaluated_get(depsgraph).matrix_world.translation, np.float64)
     return color, texture, ambient, scene_lights(depsgraph, target)
 

@@ -133,14 +133,17 @@ class IMPASTO_OT_paint_stroke(bpy.types.Operator):
     def draw_preview(self):
         if len(self.path) < 2:
             return
-        shader = gpu.shader.from_builtin('2D_UNIFORM_COLOR')
-        batch = batch_for_shader(shader, 'LINE_STRIP', {"pos": [p[:2] for p in self.path]})
+        # A polyline shader: wide lines are drawn as triangles (line_width_set has no effect
+        # on the core-profile, Vulkan and Metal back-ends).
+        shader = gpu.shader.from_builtin('POLYLINE_UNIFORM_COLOR')
+        batch = batch_for_shader(shader, 'LINE_STRIP',
+                                 {"pos": [(p[0], p[1], 0.0) for p in self.path]})
         gpu.state.blend_set('ALPHA')
-        gpu.state.line_width_set(2.0)
         shader.bind()
+        shader.uniform_float("viewportSize", gpu.state.viewport_get()[2:])
+        shader.uniform_float("lineWidth", 2.0)
         shader.uniform_float("color", self.preview_color)
         batch.draw(shader)
-        gpu.state.line_width_set(1.0)
         gpu.state.blend_set('NONE')
 
     def finish(self, context):

@@ -3,7 +3,7 @@ panels made available to the IMPASTO engine through COMPAT_ENGINES. Registered i
 unregistered in reverse."""
 import bpy
 
-from . import compat, layer, render, viewport
+from . import builtin_panels, layer, render, viewport
 from ..animation import ui as animation
 
 classes = (
@@ -29,11 +29,11 @@ register_classes, unregister_classes = bpy.utils.register_classes_factory(classe
 
 def register():
     register_classes()
-    compat.register()
+    builtin_panels.register()
     bpy.types.VIEW3D_MT_add.append(draw_add_menu)
 
 
 def unregister():
     bpy.types.VIEW3D_MT_add.remove(draw_add_menu)
-    compat.unregister()
+    builtin_panels.unregister()
     unregister_classes()
