@@ -24,9 +24,9 @@ def _describe_import_failure(error):
                         glob.glob(os.path.join(_package_dir, "_impasto*.so")) +
                         glob.glob(os.path.join(_package_dir, "_impasto*.pyd")))
     if not candidates:
-        return (f"impasto's core module _impasto is missing from {_package_dir}; build it with "
-                "'cmake --build build --target addon' and point BLENDER_USER_SCRIPTS at "
-                "build/blender_scripts, or install an add-on package that holds it")
+        return (f"impasto's core module _impasto is missing from {_package_dir}: install an "
+                f"impasto package built for Python {running}, or build one (cmake --build build "
+                "--target addon_zip)")
     built_for = sorted({_python_of(name) for name in candidates} - {None},
                        key=lambda version: tuple(map(int, version.split("."))))
     if built_for and running not in built_for:
