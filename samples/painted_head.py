@@ -449,6 +449,7 @@ def main(argv=None):
     scene.render.film_transparent = False
     scene.render.image_settings.file_format = 'PNG'
     scene.view_settings.view_transform = 'Standard'
+    scene.render.dither_intensity = 0.0  # the same pixels in every Blender
     scene.world = compat.new_plain_world("Canvas", (0.30, 0.26, 0.19))
 
     proxy = make_proxy(scene)

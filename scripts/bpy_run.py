@@ -31,11 +31,22 @@ def main(argv):
     arguments, script_arguments = parse_arguments(argv)
     import bpy  # first: it puts Blender's own modules (addon_utils) on sys.path
     import addon_utils
+    modules = list(filter(None, arguments.addons.split(",")))
+
+    def enable_addons(*_):
+        for module in modules:
+            if addon_utils.check(module)[1]:
+                continue
+            if addon_utils.enable(module, default_set=True, handle_error=None) is None:
+                raise SystemExit(f"bpy_run: add-on '{module}' could not be enabled (BLENDER_USER_"
+                                 f"SCRIPTS={os.environ.get('BLENDER_USER_SCRIPTS')})")
+
+    # As with Blender's --addons, the add-ons stay enabled when a script resets to the factory
+    # settings (which, in bpy, also resets the preferences that list them).
+    bpy.app.handlers.load_factory_preferences_post.append(
+        bpy.app.handlers.persistent(enable_addons))
     bpy.ops.wm.read_factory_settings(use_empty=False)
-    for module in filter(None, arguments.addons.split(",")):
-        if addon_utils.enable(module, default_set=True, handle_error=None) is None:
-            raise SystemExit(f"bpy_run: add-on '{module}' could not be enabled "
-                             f"(BLENDER_USER_SCRIPTS={os.environ.get('BLENDER_USER_SCRIPTS')})")
+    enable_addons()
     if arguments.blend_file:
         bpy.ops.wm.open_mainfile(filepath=os.path.abspath(arguments.blend_file))
     if arguments.script:

@@ -3,13 +3,15 @@ renders a frame with it: through Preferences > Add-ons > Install (a legacy add-o
 3.x, through Get Extensions > Install from Disk (an extension) in 4.2 and later.
 
     BLENDER_USER_SCRIPTS=$(mktemp -d) blender -b --factory-startup \\
-        --python tests/blender/package_install.py -- build/impasto-<version>.zip [--no-module]
+        --python tests/blender/package_install.py -- build/impasto-<version>.zip \
+        [--no-module | --other-python-only]
     BLENDER_USER_RESOURCES=$(mktemp -d) python scripts/bpy_run.py --addons "" \\
         --python tests/blender/package_install.py -- build/impasto-<version>.zip
 
-With --no-module a copy of the package without the compiled core is installed: the add-on must
-still enable, and the render must fail with the message that says so (not a traceback, not a
-blank frame).
+With --no-module a copy of the package without the compiled core is installed, with
+--other-python-only one whose core is built for other Pythons only: the add-on must still
+enable, and the render must fail with the message that says what is wrong (not a traceback,
+not a blank frame).
 Exits 0 on success, 1 with a message otherwise.
 """
 import importlib
@@ -64,39 +66,47 @@ def render_one_stroke(impasto, directory):
     return red
 
 
-def without_core_module(zip_path, directory):
-    """A copy of the package without its _impasto modules."""
+def running_python_tag():
+    return f"cpython-{sys.version_info.major}{sys.version_info.minor}-"
+
+
+def stripped_package(zip_path, directory, keep_module):
+    """A copy of the package keeping only the _impasto modules for which keep_module(name)."""
     stripped = os.path.join(directory, os.path.basename(zip_path))
     with zipfile.ZipFile(zip_path) as source, zipfile.ZipFile(stripped, "w") as target:
         for item in source.infolist():
-            if not os.path.basename(item.filename).startswith("_impasto"):
+            name = os.path.basename(item.filename)
+            if not name.startswith("_impasto") or keep_module(name):
                 target.writestr(item, source.read(item))
     return stripped
 
 
-def main(zip_path, without_module):
+def main(zip_path, broken):
+    """broken: None, "missing" (no module) or "built for Python" (other Pythons' only)."""
     directory = tempfile.mkdtemp()
-    if without_module:
-        zip_path = without_core_module(zip_path, directory)
+    if broken == "missing":
+        zip_path = stripped_package(zip_path, directory, lambda name: False)
+    elif broken == "built for Python":
+        zip_path = stripped_package(zip_path, directory,
+                                    lambda name: running_python_tag() not in name)
     impasto = install(zip_path)
     if "IMPASTO" not in {getattr(engine, "bl_idname", None)
                          for engine in bpy.types.RenderEngine.__subclasses__()}:
         raise RuntimeError("the IMPASTO render engine is not registered")
-    if without_module:
+    if broken is not None:
         message = impasto.core_module.import_error
-        if message is None or "missing" not in message:
-            raise RuntimeError(f"no clear message for the missing module: {message!r}")
+        if message is None or broken not in message:
+            raise RuntimeError(f"no clear message for the broken package: {message!r}")
         try:
             render_one_stroke(impasto, directory)
         except RuntimeError as error:  # the render's error_set, raised by render.render
-            if "missing" not in str(error):
+            if broken not in str(error):
                 raise RuntimeError(f"the render failed without saying why: {error}")
         else:
-            raise RuntimeError("a render without the core module did not fail")
+            raise RuntimeError("a render without a usable core module did not fail")
         if os.path.exists(os.path.join(directory, "stroke.png")):
-            raise RuntimeError("a render without the core module wrote an image")
-        print(f"package_install: PASS: {impasto.__name__} enabled without its module; "
-              f"render error: {message}")
+            raise RuntimeError("a render without a usable core module wrote an image")
+        print(f"package_install: PASS: {impasto.__name__} enabled, render error: {message}")
         return
     if impasto.core_module.import_error is not None:
         raise RuntimeError(impasto.core_module.import_error)
@@ -108,10 +118,12 @@ def main(zip_path, without_module):
           f"{bpy.app.version_string}, rendered a stroke (red {red:.2f})")
 
 
-arguments = sys.argv[sys.argv.index("--") + 1:]
-try:
-    main(arguments[0], "--no-module" in arguments)
-except Exception:  # report any failure as a non-zero exit for the calling script
-    traceback.print_exc()
-    sys.exit(1)
-sys.exit(0)
+if __name__ == "__main__":
+    arguments = sys.argv[sys.argv.index("--") + 1:]
+    try:
+        main(arguments[0], "missing" if "--no-module" in arguments else
+             "built for Python" if "--other-python-only" in arguments else None)
+    except Exception:  # report any failure as a non-zero exit for the calling script
+        traceback.print_exc()
+        sys.exit(1)
+    sys.exit(0)

@@ -1,27 +1,22 @@
 """Render properties panels of the IMPASTO engine."""
+import textwrap
+
 import bpy
 
 from .. import core_module
 
 
 def draw_core_status(layout):
-    """A clear error box when the core module cannot be used."""
+    """A clear error box when the core module cannot be used, wrapped to the region's width."""
     if core_module.import_error is not None:
         box = layout.box()
         box.alert = True
-        for number, line in enumerate(_wrap(core_module.import_error, 60)):
+        region = bpy.context.region
+        # About 7 pixels a character at UI scale 1, less the box's margins and icon.
+        pixels = (region.width if region is not None else 400) - 60
+        columns = max(16, int(pixels / (7.0 * bpy.context.preferences.system.ui_scale)))
+        for number, line in enumerate(textwrap.wrap(core_module.import_error, columns)):
             box.label(text=line, icon='ERROR' if number == 0 else 'BLANK1')
-
-
-def _wrap(text, width):
-    lines, line = [], ""
-    for word in text.split():
-        if line and len(line) + 1 + len(word) > width:
-            lines.append(line)
-            line = word
-        else:
-            line = f"{line} {word}" if line else word
-    return lines + [line]
 
 
 class ImpastoRenderPanel:
