@@ -126,3 +126,17 @@ def new_plain_world(name, color):
                 node.inputs["Color"].default_value = (*color, 1.0)
                 node.inputs["Strength"].default_value = 1.0
     return world
+
+
+def set_pass_pixels(render_pass, pixels):
+    """Writes float32 `pixels` ((H*W, channels), C-contiguous) into a RenderPass.
+
+    foreach_set copies the buffer at once, where the Blender takes a flat buffer for the pass's
+    two-dimensional rect (4.5 and 5.3 do; 3.4.1 wants one item per pixel). Assigning to rect
+    works everywhere but converts every value through Python: 0.7 s for 960 x 720 RGBA in 4.5,
+    4.4 s in 5.3.
+    """
+    try:
+        render_pass.rect.foreach_set(pixels.ravel())
+    except TypeError:  # expected sequence size <pixels>, got <values>
+        render_pass.rect = pixels

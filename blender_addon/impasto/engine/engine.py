@@ -12,7 +12,7 @@ import time
 import bpy
 import numpy as np
 
-from .. import core_module
+from .. import compat, core_module
 from ..export import camera as camera_export
 from ..export import world as world_export
 from ..export import brushes as brush_export
@@ -258,8 +258,10 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
         # without crop) itself.
         result = self.begin_result(0, 0, width, height)
         layer = result.layers[0]
-        layer.passes["Combined"].rect = np.ascontiguousarray(combined, np.float32).reshape(-1, 4)
+        compat.set_pass_pixels(layer.passes["Combined"],
+                               np.ascontiguousarray(combined, np.float32).reshape(-1, 4))
         depth_pass = layer.passes.find_by_name("Depth", "")
         if depth_pass is not None:
-            depth_pass.rect = np.ascontiguousarray(depth, np.float32).reshape(-1, 1)
+            compat.set_pass_pixels(depth_pass,
+                                   np.ascontiguousarray(depth, np.float32).reshape(-1, 1))
         self.end_result(result)
