@@ -95,7 +95,6 @@ def add_file_output(tree, directory, name, file_format='OPEN_EXR'):
     return node, node.inputs[0], lambda frame: f"{directory}/{name}{frame:04d}{extension}"
 
 
-
 def motion_blur_settings(scene):
     """The settings that hold the shutter's position (motion_blur_position) for Cycles.
 
@@ -131,8 +130,8 @@ def new_plain_world(name, color):
 def set_pass_pixels(render_pass, pixels):
     """Writes float32 `pixels` ((H*W, channels), C-contiguous) into a RenderPass.
 
-    foreach_set copies the buffer at once, where the Blender takes a flat buffer for the pass's
-    two-dimensional rect (4.5 and 5.3 do; 3.4.1 wants one item per pixel). Assigning to rect
+    foreach_set copies the buffer at once, in the Blenders that take a flat buffer for the
+    pass's two-dimensional rect (4.5 and 5.3 do; 3.4.1 wants one item per pixel). Assigning to rect
     works everywhere but converts every value through Python: 0.7 s for 960 x 720 RGBA in 4.5,
     4.4 s in 5.3.
     """

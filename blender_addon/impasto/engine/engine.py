@@ -13,10 +13,10 @@ import bpy
 import numpy as np
 
 from .. import compat, core_module
-from ..export import camera as camera_export
-from ..export import world as world_export
 from ..export import brushes as brush_export
+from ..export import camera as camera_export
 from ..export import strokes as stroke_export
+from ..export import world as world_export
 from ..motion import export as motion_export
 from ..motion import programmable
 
