@@ -47,11 +47,12 @@ def material_node_tree(material):
     return material.node_tree
 
 
-def material_uses_nodes(material):
-    """Whether the material is shaded by its node tree (always, from 5.0 on)."""
-    if material.node_tree is None:
+def uses_nodes(id_data):
+    """Whether a material or world is shaded by its node tree (always, from 5.0 on, which
+    deprecates use_nodes)."""
+    if id_data.node_tree is None:
         return False
-    return bpy.app.version >= (5, 0, 0) or material.use_nodes
+    return bpy.app.version >= (5, 0, 0) or id_data.use_nodes
 
 
 def compositor_node_tree(scene):
@@ -104,13 +105,6 @@ def motion_blur_settings(scene):
     return render if hasattr(render, "motion_blur_position") else scene.cycles
 
 
-def world_uses_nodes(world):
-    """Whether the world is shaded by its node tree (always, from 5.0 on)."""
-    if world.node_tree is None:
-        return False
-    return bpy.app.version >= (5, 0, 0) or world.use_nodes
-
-
 def new_plain_world(name, color):
     """A new world of one uniform colour, as every engine renders it.
 
@@ -119,7 +113,7 @@ def new_plain_world(name, color):
     """
     world = bpy.data.worlds.new(name)
     world.color = color
-    if world_uses_nodes(world):
+    if uses_nodes(world):
         for node in world.node_tree.nodes:
             if node.type == 'BACKGROUND':
                 node.inputs["Color"].default_value = (*color, 1.0)

@@ -9,7 +9,7 @@ def world_color(world):
     No world is black."""
     if world is None:
         return (0.0, 0.0, 0.0)
-    if compat.world_uses_nodes(world):
+    if compat.uses_nodes(world):
         outputs = [node for node in world.node_tree.nodes if node.type == 'OUTPUT_WORLD']
         output = next((node for node in outputs if node.is_active_output),
                       outputs[0] if outputs else None)

@@ -247,7 +247,7 @@ def base_color(obj):
         obj.material_slots[0].material if obj.material_slots else None)
     if material is None:
         return (0.8, 0.8, 0.8), None
-    if compat.material_uses_nodes(material):
+    if compat.uses_nodes(material):
         for node in material.node_tree.nodes:
             if node.type not in {'BSDF_PRINCIPLED', 'BSDF_DIFFUSE'}:
                 continue
