@@ -43,7 +43,13 @@ add_library(impasto_oiio INTERFACE)
 target_include_directories(impasto_oiio INTERFACE ${OIIO_INCLUDE_DIR})
 target_link_libraries(impasto_oiio INTERFACE ${OIIO_LIBRARY} ${OIIO_UTIL_LIBRARY})
 find_package(glm REQUIRED)
-find_package(embree 3 REQUIRED)   # canvas/ and motion/ only
+# canvas/ and motion/ only. Embree 4 (Debian 13) or 3 (Debian 12): core/base/embree.h hides
+# the difference.
+find_package(embree 4 QUIET)
+if(NOT embree_FOUND)
+  find_package(embree 3 REQUIRED)
+endif()
+message(STATUS "Embree ${embree_VERSION}")
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(core)

@@ -54,6 +54,7 @@ target_include_directories(impasto_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(impasto_core PUBLIC glm::glm Eigen3::Eigen TBB::tbb TBB::tbbmalloc
                                    PRIVATE impasto_oiio embree)
 target_compile_options(impasto_core PRIVATE $<$<CONFIG:Release>:-O3>)
+target_compile_definitions(impasto_core PRIVATE IMPASTO_EMBREE_MAJOR=${embree_VERSION_MAJOR})
 # No core code reads errno after a math call: without it, sqrt and friends can run in SIMD.
 target_compile_options(impasto_core PRIVATE -fno-math-errno)
 # The motion sources for the CPU of IMPASTO_CPU (the rest of the core does not gain from it, and

@@ -1,6 +1,7 @@
 #include "canvas/proxy_distance.h"
 
-#include <embree3/rtcore.h>
+#include "base/embree.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <xmmintrin.h>

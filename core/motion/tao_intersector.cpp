@@ -1,9 +1,8 @@
 #include "motion/tao_intersector.h"
 
+#include "base/embree.h"
 #include "motion/bilinear_patch.h"
 #include "motion/ray_triangle.h"
-
-#include <embree3/rtcore.h>
 
 #include <algorithm>
 #include <cmath>
@@ -46,7 +45,7 @@ struct RayLane {
 
 // The context of one intersect_packet call: Embree's context first, so the callbacks can cast.
 struct CollectContext {
-  RTCIntersectContext context;
+  embree::QueryContext context;
   const TimeAggregateObject* tao;
   int chunk_first_sample;  // sample of the chunk scene being traversed (its geometry ID 0)
   RayLane lanes[TaoIntersector::kPacketRays];
@@ -378,7 +377,8 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
                                 std::to_string(kPacketRays) + " rays, not " + std::to_string(count));
   CollectContext c{{}, &tao_, 0, {}, count, std::numeric_limits<int>::max(), -1, {},
                    rays[0].back_faces};
-  rtcInitIntersectContext(&c.context);
+  // Several rays are those of neighbouring pixels.
+  embree::IntersectQuery query(c.context, /*coherent=*/count > 1);
   size_t first_hit[kPacketRays] = {};
   alignas(64) int valid[kPacketRays] = {};
   int first_chunk = std::numeric_limits<int>::max(), last_chunk = -1;
@@ -420,11 +420,10 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     single.hit.geomID = single.hit.primID = single.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
       c.chunk_first_sample = chunk * kChunkSamples;
-      rtcIntersect1(impl_->triangle_chunks[size_t(chunk)], &c.context, &single);
-      rtcIntersect1(impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &single);
+      query.intersect1(impl_->triangle_chunks[size_t(chunk)], single);
+      query.intersect1(impl_->patch_chunk_scenes[size_t(chunk)], single);
     }
   } else {
-    c.context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // rays of neighbouring pixels
     RTCRayHit16 packet;
     for (int i = 0; i < kPacketRays; ++i) {
       const TaoRay& ray = rays[std::min(i, count - 1)];  // unused lanes are invalid copies
@@ -447,8 +446,8 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
     }
     for (int chunk = first_chunk; chunk <= last_chunk; ++chunk) {
       c.chunk_first_sample = chunk * kChunkSamples;
-      rtcIntersect16(valid, impl_->triangle_chunks[size_t(chunk)], &c.context, &packet);
-      rtcIntersect16(valid, impl_->patch_chunk_scenes[size_t(chunk)], &c.context, &packet);
+      query.intersect16(valid, impl_->triangle_chunks[size_t(chunk)], packet);
+      query.intersect16(valid, impl_->patch_chunk_scenes[size_t(chunk)], packet);
     }
   }
   if (sorted)
