@@ -41,7 +41,7 @@ int intersect_bilinear_patch(const BilinearPatch& patch, const PatchRay& ray, do
   PatchRayLanes rays;
   for (int lane = 0; lane < kPatchLanes; ++lane) rays.set(lane, ray, t_min, t_max);
   PatchLaneHits found;
-  if (!intersect_bilinear_patch_lanes(patch, rays, 1, found)) return 0;
+  if (!intersect_bilinear_patch_lanes(patch, rays, 0, 1, found)) return 0;
   for (int k = 0; k < found.count[0]; ++k)
     hits[k] = {found.distance[k][0], found.r[k][0], found.s[k][0]};
   return found.count[0];
@@ -210,9 +210,9 @@ constexpr int64_t kSignBit = int64_t(1) << 63;
 }  // namespace
 
 bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLanes& rays,
-                                    int lanes, PatchLaneHits& hits) {
+                                    int first_lane, int end_lane, PatchLaneHits& hits) {
   bool any_hit = false;
-  for (int group = 0; group < lanes; group += kSimdDoubles)
+  for (int group = first_lane - first_lane % kSimdDoubles; group < end_lane; group += kSimdDoubles)
     any_hit |= intersect_lane_group(patch, rays, group, hits);
   return any_hit;
 }

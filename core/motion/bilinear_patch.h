@@ -57,11 +57,12 @@ struct PatchLaneHits {
   int count[kPatchLanes];
 };
 
-// intersect_bilinear_patch for the lanes [0, lanes) of `rays` (1 <= lanes <= kPatchLanes), bit
-// for bit the same hits as one ray at a time. The lanes are tested in groups of the CPU's SIMD
-// width, so the lanes from `lanes` to the end of its group must be set too (to any ray). Sets
-// hits.count of those lanes; returns whether any is not 0.
+// intersect_bilinear_patch for the lanes [first_lane, end_lane) of `rays`
+// (0 <= first_lane < end_lane <= kPatchLanes), bit for bit the same hits as one ray at a time.
+// The lanes are tested in whole groups of the CPU's SIMD width, so the lanes of those groups
+// outside the range must be set too (to any ray). Sets hits.count of the groups' lanes; returns
+// whether any is not 0.
 bool intersect_bilinear_patch_lanes(const BilinearPatch& patch, const PatchRayLanes& rays,
-                                    int lanes, PatchLaneHits& hits);
+                                    int first_lane, int end_lane, PatchLaneHits& hits);
 
 }  // namespace impasto

@@ -49,7 +49,6 @@ struct CollectContext {
   const TimeAggregateObject* tao;
   int chunk_first_sample;  // sample of the chunk scene being traversed (its geometry ID 0)
   RayLane lanes[TaoIntersector::kPacketRays];
-  int ray_count;             // rays of the packet: lanes [0, ray_count)
   // The union of the lanes' [first_sample, last_sample]: a patch of an interval outside
   // [first_sample, last_sample - 1] is tested for no lane.
   int first_sample, last_sample;
@@ -215,11 +214,21 @@ void patch_intersect(const RTCIntersectFunctionNArguments* args) {
   if (c->back_faces && two_triangles && c->back_faces->faces_away(edge_triangles[0], interval) &&
       c->back_faces->faces_away(edge_triangles[1], interval))
     return;
+  // The patch test for the packet rays this callback carries: where Embree splits the packet
+  // (see packet_ray), a callback's rays are a run of the packet, not all of it.
+  const RTCRayN* const rays = RTCRayHitN_RayN(args->rayhit, args->N);
+  int first_ray = TaoIntersector::kPacketRays, end_ray = 0;
+  for (unsigned lane = 0; lane < args->N; ++lane) {
+    if (args->valid[lane] == 0) continue;
+    const int ray = int(packet_ray(rays, args->N, lane));
+    first_ray = std::min(first_ray, ray);
+    end_ray = std::max(end_ray, ray + 1);
+  }
+  if (first_ray >= end_ray) return;
   const BilinearPatch patch = edge_patch(tao, interval, edge);
   PatchLaneHits found;
-  if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, c->ray_count, found)) return;
+  if (!intersect_bilinear_patch_lanes(patch, c->patch_rays, first_ray, end_ray, found)) return;
   const double t0 = tao.times()[size_t(interval)], t1 = tao.times()[size_t(interval) + 1];
-  const RTCRayN* const rays = RTCRayHitN_RayN(args->rayhit, args->N);
   for (unsigned lane = 0; lane < args->N; ++lane) {
     if (args->valid[lane] == 0) continue;
     const unsigned ray = packet_ray(rays, args->N, lane);
@@ -375,7 +384,7 @@ void TaoIntersector::intersect_packet(const TaoRay* rays, int count,
   if (count < 1 || count > kPacketRays)
     throw std::invalid_argument("TaoIntersector::intersect_packet: 1 to " +
                                 std::to_string(kPacketRays) + " rays, not " + std::to_string(count));
-  CollectContext c{{}, &tao_, 0, {}, count, std::numeric_limits<int>::max(), -1, {},
+  CollectContext c{{}, &tao_, 0, {}, std::numeric_limits<int>::max(), -1, {},
                    rays[0].back_faces};
   // Several rays are those of neighbouring pixels.
   embree::IntersectQuery query(c.context, /*coherent=*/count > 1);
