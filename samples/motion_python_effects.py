@@ -1,4 +1,4 @@
-"""Two motion effects written in Python (issue 6, item 5) on the spinning rod of Figure 5.9.
+"""Two motion effects written in Python on the spinning rod of Figure 5.9.
 
     BLENDER_USER_SCRIPTS=build/blender_scripts blender -b --factory-startup --addons impasto \
         --python samples/motion_python_effects.py -- --out samples

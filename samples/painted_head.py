@@ -25,7 +25,7 @@ from mathutils import Vector
 
 import impasto
 from impasto import api, compat
-from impasto.export.camera import camera_from_object
+from impasto.render.camera import camera_from_object
 from impasto.paint import canvas_cache
 from impasto.paint.operators import embed
 

@@ -5,11 +5,13 @@ Blender 3.4 reads ``bl_info``; 4.2 and later install the package as an extension
 ``blender_manifest.toml`` (then its name is ``bl_ext.<repository>.impasto``: imports inside it
 are relative). ``compat`` holds what differs between the supported Blenders.
 
-The add-on is split by role (as BlendLuxCore is): ``properties`` (data stored in the .blend),
-``operators``, ``engine`` (the render engine), ``ui`` (panels), ``draw`` (viewport drawing),
-``paint`` (the painting tools) register Blender classes; ``export`` turns depsgraph data into arrays for the core module;
-``api`` is the Python API that samples and tools use; ``layer_mesh`` stores strokes in mesh
-attributes.
+The add-on is split by feature, as Rigify keeps its parts: each package registers its own
+properties, operators, tools and panels. ``strokes`` (stroke layers, their storage in mesh
+attributes and export), ``render`` (the IMPASTO engine and its settings), ``viewport``
+(drawing in the 3D view), ``animation`` (skinning, configuration and temporal keys, pose-space
+drivers), ``paint`` (the painting tools), ``motion`` (stylized motion effects). Shared:
+``api`` (the Python API that samples and tools use), ``core_module`` (the compiled module),
+``panels`` and ``list_operators`` (what the packages' panels and list operators share).
 """
 
 bl_info = {
@@ -29,11 +31,12 @@ from . import compat  # noqa: E402
 if compat.unsupported_version_message() is not None:
     raise ImportError(compat.unsupported_version_message())
 
-from . import core_module, properties, operators, engine, ui, draw, paint, motion  # noqa: E402
+from . import core_module, strokes, render, viewport, animation, paint, motion  # noqa: E402
 
-# Registered in this order, unregistered in reverse.
-# motion last: its render panel is a child of the ui package's impasto panel.
-_packages = (properties, operators, engine, ui, draw, paint, motion)
+# Registered in this order, unregistered in reverse: a package comes after those whose
+# properties or panels it extends (animation adds keys to the layers' settings and panels to
+# the layer panel; motion's render panel is a child of the render package's).
+_packages = (strokes, render, viewport, animation, paint, motion)
 
 
 def register():

@@ -11,13 +11,15 @@ stroke layers of the scene (a new stroke gets the largest number so far + 1).
 import bpy
 import numpy as np
 
-from . import core_module, layer_mesh
-from .export import camera as camera_export
+from . import core_module
 from .animation import skinning
-from .export.strokes import is_stroke_layer
+from .render import camera as camera_export
+from .strokes import layer_mesh
+from .strokes.layer_mesh import is_stroke_layer
+from .strokes.properties import IMPASTO_PG_stroke_settings
 
-STROKE_SETTING_NAMES = ("color", "width_px", "spacing", "flow", "brush", "pressure_width",
-                        "pressure_flow", "jitter_rotation", "jitter_flow", "jitter_width")
+# The per-stroke settings, as the layers' stroke settings name them.
+STROKE_SETTING_NAMES = IMPASTO_PG_stroke_settings.stroke_attribute_names
 
 
 def new_stroke_layer(name="Strokes", proxy=None, collection=None):
@@ -125,6 +127,95 @@ def _camera(camera, scene, depsgraph):
     return camera_export.camera_from_object(camera.evaluated_get(depsgraph), scene.render)
 
 
+def _stroke_points(points):
+    """The strokes' points, checked, as one (P, 3) float64 array and the (S,) point counts."""
+    point_arrays = []
+    for stroke, stroke_points in enumerate(points):
+        stroke_points = np.asarray(stroke_points, np.float64)
+        if stroke_points.ndim != 2 or stroke_points.shape[1] != 3:
+            raise ValueError(f"points of stroke {stroke} must have shape (N, 3), got "
+                             f"{stroke_points.shape}")
+        if len(stroke_points) == 0:
+            raise ValueError(f"stroke {stroke} has no points")
+        bad = np.flatnonzero(~np.isfinite(stroke_points).all(axis=1))
+        if len(bad):
+            raise ValueError(f"point {int(bad[0])} of stroke {stroke} is not finite: "
+                             f"{tuple(stroke_points[bad[0]])}")
+        point_arrays.append(stroke_points)
+    return np.concatenate(point_arrays), np.array([len(p) for p in point_arrays], np.int64)
+
+
+def _per_stroke_settings(layer, stroke_count, given):
+    """STROKE_SETTING_NAMES -> (S,) or (S, 3) arrays: the `given` values (None where unset),
+    else the layer's stroke settings."""
+    defaults = layer.impasto.stroke_settings
+    settings = {}
+    for name in STROKE_SETTING_NAMES:
+        value = given[name]
+        if value is None:
+            value = tuple(defaults.color) if name == "color" else getattr(defaults, name)
+        settings[name] = _per_stroke(name, value, stroke_count,
+                                     np.int32 if name == "brush" else np.float32,
+                                     (3,) if name == "color" else ())
+    if np.any(settings["spacing"] < 0.01):
+        raise ValueError(f"spacing of stroke {int(np.argmax(settings['spacing'] < 0.01))} is "
+                         "below 0.01")
+    return settings
+
+
+def _paint_camera(camera, scene, depsgraph):
+    """The view the strokes were painted in: `camera`, else the scene's camera where the core
+    can project through it, else None."""
+    if camera is not None:
+        return _camera(camera, scene, depsgraph)
+    if scene.camera is not None and scene.camera.type == 'CAMERA' \
+            and scene.camera.data.type in {'PERSP', 'ORTHO'} and core_module._impasto is not None:
+        return _camera(scene.camera, scene, depsgraph)
+    return None
+
+
+def _world_radii(radius, width_px, paint_camera, widths, world_points, lengths):
+    """(P,) world radii: `radius` per stroke or point, else from the strokes' screen `widths`
+    (S,) in the paint camera (`width_px` given): r_i = world_radius_for_width(camera, p_i, w)."""
+    if radius is None:
+        if width_px is None or paint_camera is None:
+            raise ValueError("give world radii (radius=...) or screen widths with the camera "
+                             "they were painted in (width_px=..., camera=...)")
+        impasto = core_module.require()
+        # world_radius_for_width takes one width: call it once per distinct width.
+        width_per_point = np.repeat(widths, lengths)
+        world_radius = np.empty(len(world_points))
+        for width in np.unique(width_per_point):
+            points_with_width = width_per_point == width
+            world_radius[points_with_width] = impasto.world_radius_for_width(
+                paint_camera, world_points[points_with_width], float(width))
+    else:
+        world_radius = _per_point("radius", radius, lengths)
+    bad = np.flatnonzero(~np.isfinite(world_radius) | (world_radius < 0))
+    if len(bad):
+        stroke = int(np.searchsorted(np.cumsum(lengths), bad[0], side="right"))
+        raise ValueError(f"radius of stroke {stroke} is negative or not finite "
+                         f"({world_radius[bad[0]]})")
+    return world_radius
+
+
+def _layer_space(layer, depsgraph, world_points, world_radius):
+    """World points and radii to the layer's stored space: (local points, local radii, skin
+    binding or None). Points go through the inverse of the layer's matrix, radii by its mean
+    scale; a layer that follows its proxy stores rest positions, bound in the proxy's current
+    pose, so the strokes show where they were painted (thesis §4.3)."""
+    matrix_world = np.array(layer.evaluated_get(depsgraph).matrix_world, dtype=np.float64)
+    layer_from_world = np.linalg.inv(matrix_world)
+    local_points = world_points @ layer_from_world[:3, :3].T + layer_from_world[:3, 3]
+    local_radius = world_radius / abs(np.linalg.det(matrix_world[:3, :3])) ** (1.0 / 3.0)
+    proxy = skinning.layer_proxy(layer)
+    if proxy is None:
+        return local_points, local_radius, None
+    local_points, skin_vertex, skin_weight, _ = skinning.rest_from_posed(
+        layer, proxy, depsgraph, local_points)
+    return local_points, local_radius, (skin_vertex, skin_weight)
+
+
 def add_strokes(layer, points, *, radius=None, width_px=None, camera=None, scene=None,
                 pressure=1.0, color=None, spacing=None, flow=None, brush=None, seed=None,
                 pressure_width=None, pressure_flow=None, jitter_rotation=None,
@@ -148,93 +239,32 @@ def add_strokes(layer, points, *, radius=None, width_px=None, camera=None, scene
     stroke_count = len(points)
     if stroke_count == 0:
         return np.zeros(0, np.int32)
-    point_arrays = []
-    for stroke, stroke_points in enumerate(points):
-        stroke_points = np.asarray(stroke_points, np.float64)
-        if stroke_points.ndim != 2 or stroke_points.shape[1] != 3:
-            raise ValueError(f"points of stroke {stroke} must have shape (N, 3), got "
-                             f"{stroke_points.shape}")
-        if len(stroke_points) == 0:
-            raise ValueError(f"stroke {stroke} has no points")
-        bad = np.flatnonzero(~np.isfinite(stroke_points).all(axis=1))
-        if len(bad):
-            raise ValueError(f"point {int(bad[0])} of stroke {stroke} is not finite: "
-                             f"{tuple(stroke_points[bad[0]])}")
-        point_arrays.append(stroke_points)
-    lengths = np.array([len(p) for p in point_arrays], np.int64)
-    world_points = np.concatenate(point_arrays)
-
-    defaults = layer.impasto.stroke_settings
-    settings = {}
-    for name, value in (("color", color), ("width_px", width_px), ("spacing", spacing),
-                        ("flow", flow), ("brush", brush), ("pressure_width", pressure_width),
-                        ("pressure_flow", pressure_flow), ("jitter_rotation", jitter_rotation),
-                        ("jitter_flow", jitter_flow), ("jitter_width", jitter_width)):
-        if value is None:
-            value = tuple(defaults.color) if name == "color" else getattr(defaults, name)
-        settings[name] = _per_stroke(name, value, stroke_count,
-                                     np.int32 if name == "brush" else np.float32,
-                                     (3,) if name == "color" else ())
-    if np.any(settings["spacing"] < 0.01):
-        raise ValueError(f"spacing of stroke {int(np.argmax(settings['spacing'] < 0.01))} is "
-                         "below 0.01")
-
+    world_points, lengths = _stroke_points(points)
+    settings = _per_stroke_settings(layer, stroke_count, {
+        "color": color, "width_px": width_px, "spacing": spacing, "flow": flow, "brush": brush,
+        "pressure_width": pressure_width, "pressure_flow": pressure_flow,
+        "jitter_rotation": jitter_rotation, "jitter_flow": jitter_flow,
+        "jitter_width": jitter_width})
     # Evaluating the depsgraph brings matrix_world of new or moved objects up to date.
     depsgraph = bpy.context.evaluated_depsgraph_get()
-    paint_camera = None
-    if camera is not None:
-        paint_camera = _camera(camera, scene, depsgraph)
-    elif scene.camera is not None and scene.camera.type == 'CAMERA' \
-            and scene.camera.data.type in {'PERSP', 'ORTHO'} and core_module._impasto is not None:
-        paint_camera = _camera(scene.camera, scene, depsgraph)
-
-    if radius is None:
-        if width_px is None or camera is None:
-            raise ValueError("give world radii (radius=...) or screen widths with the camera "
-                             "they were painted in (width_px=..., camera=...)")
-        impasto = core_module.require()
-        # world_radius_for_width takes one width: call it once per distinct width.
-        width_per_point = np.repeat(settings["width_px"], lengths)
-        world_radius = np.empty(len(world_points))
-        for width in np.unique(width_per_point):
-            points_with_width = width_per_point == width
-            world_radius[points_with_width] = impasto.world_radius_for_width(
-                paint_camera, world_points[points_with_width], float(width))
-    else:
-        world_radius = _per_point("radius", radius, lengths)
-    bad = np.flatnonzero(~np.isfinite(world_radius) | (world_radius < 0))
-    if len(bad):
-        stroke = int(np.searchsorted(np.cumsum(lengths), bad[0], side="right"))
-        raise ValueError(f"radius of stroke {stroke} is negative or not finite "
-                         f"({world_radius[bad[0]]})")
+    paint_camera = _paint_camera(camera, scene, depsgraph)
+    world_radius = _world_radii(radius, width_px, paint_camera if camera is not None else None,
+                                settings["width_px"], world_points, lengths)
     point_pressure = _per_point("pressure", pressure, lengths)
     if np.any(~np.isfinite(point_pressure) | (point_pressure < 0) | (point_pressure > 1)):
         raise ValueError("pressure must be in [0, 1]")
-
     if paint_camera is not None:
         reference_screen = np.asarray(paint_camera.project(world_points), np.float64)[:, :2]
     else:
         reference_screen = np.zeros((len(world_points), 2))
-
-    # World to layer-local space: points through the inverse matrix, radii by its mean scale.
-    matrix_world = np.array(layer.evaluated_get(depsgraph).matrix_world, dtype=np.float64)
-    layer_from_world = np.linalg.inv(matrix_world)
-    local_points = world_points @ layer_from_world[:3, :3].T + layer_from_world[:3, 3]
-    local_radius = world_radius / abs(np.linalg.det(matrix_world[:3, :3])) ** (1.0 / 3.0)
-    # A layer that follows its proxy stores rest positions M^-1 p, bound in the proxy's
-    # current pose, so the strokes show where they were painted (thesis §4.3).
-    skin_binding = None
-    if skinning.layer_proxy(layer) is not None:
-        local_points, skin_vertex, skin_weight, _ = skinning.rest_from_posed(
-            layer, skinning.layer_proxy(layer), depsgraph, local_points)
-        skin_binding = (skin_vertex, skin_weight)
+    local_points, local_radius, skin_binding = _layer_space(layer, depsgraph, world_points,
+                                                            world_radius)
 
     first_number = next_stroke_number(scene)
     stroke_numbers = np.arange(first_number, first_number + stroke_count, dtype=np.int32)
-    seeds = stroke_numbers.astype(np.uint32) if seed is None else \
-        _per_stroke("seed", seed, stroke_count, np.int64).astype(np.uint32)
     settings["stroke_number"] = stroke_numbers
-    settings["seed"] = seeds
+    settings["seed"] = stroke_numbers.astype(np.uint32) if seed is None else \
+        _per_stroke("seed", seed, stroke_count, np.int64).astype(np.uint32)
     layer_mesh.append_strokes(
         layer.data, local_points.astype(np.float32), lengths,
         {"world_radius": local_radius.astype(np.float32),

@@ -125,9 +125,9 @@ def set_pass_pixels(render_pass, pixels):
     """Writes float32 `pixels` ((H*W, channels), C-contiguous) into a RenderPass.
 
     foreach_set copies the buffer at once, in the Blenders that take a flat buffer for the
-    pass's two-dimensional rect (4.5 and 5.3 do; 3.4.1 wants one item per pixel). Assigning to rect
-    works everywhere but converts every value through Python: 0.7 s for 960 x 720 RGBA in 4.5,
-    4.4 s in 5.3.
+    pass's two-dimensional rect (4.5 and 5.3 do; 3.4.1 wants one item per pixel). Assigning to
+    rect works everywhere but converts every value through Python, which takes seconds for a
+    full frame in 4.5 and 5.3.
     """
     try:
         render_pass.rect.foreach_set(pixels.ravel())

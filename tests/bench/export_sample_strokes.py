@@ -6,7 +6,7 @@ sample strokes file (tests/bench/sample_strokes_file.{py,h}) for the C++ benchma
 
 Builds samples/painted_head.py's painting session (its own functions, --no-render), then
 exports exactly what the IMPASTO engine hands to `FrameRenderer` for a 960x720 frame: the
-gathered world-space stroke arrays of every visible layer (export/strokes.py), the layers'
+gathered world-space stroke arrays of every visible layer (strokes/export.py), the layers'
 brushes as alpha images, the canvas texture when on, the scene's render settings, and the
 camera parameters of each of the sample's render views. `export_scene` exports any scene.
 """
@@ -24,10 +24,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import sample_strokes_file  # noqa: E402
 
-from impasto.engine.engine import background_color  # noqa: E402
-from impasto.export import brushes as brush_export  # noqa: E402
-from impasto.export import camera as camera_export  # noqa: E402
-from impasto.export import strokes as stroke_export  # noqa: E402
+from impasto.render.engine import background_color  # noqa: E402
+from impasto.strokes import brushes as brush_export  # noqa: E402
+from impasto.render import camera as camera_export  # noqa: E402
+from impasto.strokes import export as stroke_export  # noqa: E402
 
 SAMPLE = os.path.join(HERE, "..", "..", "samples", "painted_head.py")
 STROKE_FIELDS = ("position", "world_radius", "pressure", "reference_screen", "stroke_start",

@@ -20,7 +20,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from test_skinning import bend, cylinder_proxy, two_bone_rig  # noqa: E402
 from impasto import api  # noqa: E402
 from impasto.animation import configuration  # noqa: E402
-from impasto.export.strokes import gather_strokes  # noqa: E402
+from impasto.strokes.export import gather_strokes  # noqa: E402
 
 LAYERS, STROKES, POINTS, REPEATS = 10, 2000, 10, 7
 

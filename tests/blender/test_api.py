@@ -5,7 +5,7 @@ import pytest
 from mathutils import Matrix, Vector
 
 from impasto import api
-from impasto.export import strokes as stroke_export
+from impasto.strokes import export as stroke_export
 from helpers import add_camera, random_strokes
 
 

@@ -7,8 +7,9 @@ import bpy
 import numpy as np
 import pytest
 
-from impasto import api, compat, core_module, layer_mesh
-from impasto.export import brushes as brush_export
+from impasto import api, compat, core_module
+from impasto.strokes import layer_mesh
+from impasto.strokes import brushes as brush_export
 from helpers import add_camera, random_strokes, render_to
 
 

@@ -8,8 +8,8 @@ import pytest
 from bpy_extras.object_utils import world_to_camera_view
 from mathutils import Euler, Vector
 
-from impasto.export import camera as camera_export
-from impasto.export.camera import render_resolution
+from impasto.render import camera as camera_export
+from impasto.render.camera import render_resolution
 
 # mathutils computes in float32: on 640 x 480-sized frames its rounding reaches ~1.5e-4 px, so
 # the exact 1e-4 px bound is checked against the same algorithm in float64 (from Blender's own

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from helpers import add_camera, random_strokes, render_to
-from impasto import api, layer_mesh
+from impasto import api
+from impasto.strokes import layer_mesh
 from impasto.animation import configuration
 from impasto.animation.frame import FrameAnimation
 

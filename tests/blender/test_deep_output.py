@@ -51,7 +51,7 @@ def test_deep_output_with_depth_offset_warns_and_renders(scene, tmp_path):
 
 
 def test_deep_output_path_numbers_frames():
-    from impasto.engine.engine import deep_output_path
+    from impasto.render.engine import deep_output_path
     assert deep_output_path("/tmp/x/deep_####.exr", 12) == "/tmp/x/deep_0012.exr"
     assert deep_output_path("/tmp/x/a#_b##.exr", 3) == "/tmp/x/a#_b03.exr"
     assert deep_output_path("/tmp/x/deep.exr", 5) == "/tmp/x/deep0005.exr"

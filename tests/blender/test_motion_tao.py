@@ -7,8 +7,10 @@ import bpy
 import numpy as np
 import pytest
 
-from impasto.export import camera as camera_export
+from impasto.render import camera as camera_export
 from impasto.motion import export as motion_export
+from impasto.motion import sampling as motion_sampling
+from impasto.motion import shading as motion_shading
 from helpers import add_camera
 from motion_helpers import add_effect, add_square, animate_location
 
@@ -18,7 +20,7 @@ def test_samples_follow_the_animation_at_subframes_in_world_space(scene):
     animate_location(square, {1: (-2.0, 0.0, 0.0), 11: (2.0, 0.0, 0.0)})
     square.scale = (2.0, 1.0, 1.0)
     scene.frame_set(5)
-    sampler = motion_export.ObjectSampler(square, motion_export.scene_time_setter(scene))
+    sampler = motion_sampling.ObjectSampler(square, motion_sampling.scene_time_setter(scene))
     rest = np.array([v.co[:] for v in square.data.vertices])
     for time in (1.0, 3.25, 7.5, 10.9):
         sample = sampler.sample(time)
@@ -38,7 +40,7 @@ def test_uniform_tao_covers_the_effect_ranges_and_restores_the_frame(scene):
     scene.frame_set(10)
     camera = camera_export.camera_from_object(scene.camera, scene.render)
     exported = motion_export.export_motion_objects(
-        bpy.context.evaluated_depsgraph_get(), scene, motion_export.scene_time_setter(scene),
+        bpy.context.evaluated_depsgraph_get(), scene, motion_sampling.scene_time_setter(scene),
         camera)
     assert scene.frame_current == 10 and scene.frame_subframe == 0.0
     assert len(exported) == 1
@@ -56,8 +58,8 @@ def test_adaptive_sampling_places_samples_where_the_motion_turns(scene):
     settings.initial_count, settings.max_samples = 9, 20
     add_effect(square, 'MOTION_BLUR', frame_begin=-10.0, frame_end=10.0)
     scene.frame_set(11)
-    sampler = motion_export.ObjectSampler(square, motion_export.scene_time_setter(scene))
-    times = motion_export.sample_times(square, sampler, 1.0, 21.0)
+    sampler = motion_sampling.ObjectSampler(square, motion_sampling.scene_time_setter(scene))
+    times = motion_sampling.sample_times(square, sampler, 1.0, 21.0)
     assert times[0] == 1.0 and times[-1] == 21.0
     assert 11.0 in times  # the corner is kept
     assert len(times) <= 20
@@ -77,7 +79,7 @@ def test_topology_change_names_the_object_and_the_frame(scene):
     scene.frame_set(10)
     with pytest.raises(motion_export.MotionExportError,
                        match=r"'Growing': its topology changes at frame \d+\.\d+"):
-        motion_export.build_tao(square, motion_export.scene_time_setter(scene), 10.0)
+        motion_sampling.build_tao(square, motion_sampling.scene_time_setter(scene), 10.0)
 
 
 def test_zero_length_range_is_a_clear_error(scene):
@@ -85,15 +87,15 @@ def test_zero_length_range_is_a_clear_error(scene):
     add_effect(square, 'MOTION_BLUR', frame_begin=0.0, frame_end=0.0)
     with pytest.raises(motion_export.MotionExportError,
                        match=r"'Flat': effect 1 \(motion blur\) has a zero-length time range"):
-        motion_export.object_time_range(square, 1.0)
+        motion_sampling.object_time_range(square, 1.0)
 
 
 def test_uvs_base_colour_texture_and_lights(scene):
     square = add_square(scene, color=(0.1, 0.2, 0.3))
-    uvs = motion_export.per_vertex_uvs(square, bpy.context.evaluated_depsgraph_get())
+    uvs = motion_sampling.per_vertex_uvs(square, bpy.context.evaluated_depsgraph_get())
     assert uvs.shape == (4, 2)
     assert set(map(tuple, np.round(uvs))) == {(0, 0), (1, 0), (0, 1), (1, 1)}
-    color, texture = motion_export.base_color(square)
+    color, texture = motion_shading.base_color(square)
     assert color == pytest.approx((0.1, 0.2, 0.3)) and texture is None
 
     image = bpy.data.images.new("Checker", 4, 2, float_buffer=True)
@@ -105,7 +107,7 @@ def test_uvs_base_colour_texture_and_lights(scene):
     node = tree.nodes.new("ShaderNodeTexImage")
     node.image = image
     tree.links.new(node.outputs["Color"], tree.nodes["Principled BSDF"].inputs["Base Color"])
-    _, texture = motion_export.base_color(square)
+    _, texture = motion_shading.base_color(square)
     assert texture.shape == (2, 4, 4)
     np.testing.assert_allclose(texture, pixels)
 
@@ -118,7 +120,7 @@ def test_uvs_base_colour_texture_and_lights(scene):
     for obj in (sun, lamp):
         scene.collection.objects.link(obj)
     bpy.context.view_layer.update()
-    lights = sorted(motion_export.scene_lights(bpy.context.evaluated_depsgraph_get(),
+    lights = sorted(motion_shading.scene_lights(bpy.context.evaluated_depsgraph_get(),
                                                np.zeros(3)), key=lambda light: not light[0])
     directional, direction, rgb = lights[0]
     assert directional and direction == pytest.approx((0.0, -1.0, 0.0), abs=1e-6)

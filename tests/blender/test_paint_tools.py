@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from impasto import api
-from impasto.export import camera as camera_export
+from impasto.render import camera as camera_export
 from impasto.paint import canvas_cache, operators
 
 from helpers import add_camera

@@ -4,7 +4,8 @@ import os
 import bpy
 import numpy as np
 
-from impasto import api, layer_mesh
+from impasto import api
+from impasto.strokes import layer_mesh
 
 STROKE_COUNT = 10_000
 

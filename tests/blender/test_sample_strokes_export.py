@@ -14,7 +14,7 @@ from mathutils import Matrix
 
 import impasto
 from impasto import api
-from impasto.export import camera as camera_export
+from impasto.render import camera as camera_export
 from helpers import add_camera, random_strokes, render_to
 from test_canvas_texture import striped_image
 

@@ -10,9 +10,10 @@ from mathutils import Matrix
 from mathutils.bvhtree import BVHTree
 
 from helpers import add_camera, read_image, render_to
-from impasto import api, layer_mesh
+from impasto import api
+from impasto.strokes import layer_mesh
 from impasto.animation.frame import FrameAnimation
-from impasto.export import strokes as stroke_export
+from impasto.strokes import export as stroke_export
 
 
 def cylinder_proxy(scene, name="Proxy", radius=0.5, length=2.0, around=24, rings=21):

@@ -20,7 +20,8 @@ import re
 
 import numpy as np
 
-from .. import core_module, layer_mesh
+from .. import core_module
+from ..strokes import layer_mesh
 
 POSITION_ATTRIBUTE_PREFIX = "impasto_position_key_"
 # (key configurations bytes, scales bytes) -> ConfigurationInterpolator

@@ -1,6 +1,6 @@
 """One frame of a layer's animation, in the order of DESIGN.md: configuration-space keys in
 the rest pose, then skinning to the proxy's pose (the layer's matrix_world follows in
-export/strokes.py)."""
+strokes/export.py)."""
 from . import configuration, skinning
 
 

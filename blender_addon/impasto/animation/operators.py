@@ -1,7 +1,9 @@
-"""Operators of the animation tools. Registered through operators/__init__.py's `classes`."""
+"""Operators of the animation tools: rebinding strokes to the proxy, the configuration space's
+dimensions, a layer's configuration and temporal keys, pose-space drivers."""
 import bpy
 
-from ..export.strokes import is_stroke_layer
+from ..list_operators import LayerListOperator, ListOperator
+from ..strokes.layer_mesh import is_stroke_layer
 from . import configuration, pose_space, skinning, temporal
 
 
@@ -28,16 +30,18 @@ class IMPASTO_OT_rebind_to_proxy(bpy.types.Operator):
         return {'FINISHED'}
 
 
-def _scene_op_error(operator, error):
-    operator.report({'ERROR'}, str(error))
-    return {'CANCELLED'}
+class _DimensionOperator(ListOperator):
+    collection, active_index = "dimensions", "active_dimension_index"
+
+    @classmethod
+    def list_owner(cls, context):
+        return context.scene.impasto_configuration
 
 
-class IMPASTO_OT_add_dimension(bpy.types.Operator):
+class IMPASTO_OT_add_dimension(_DimensionOperator, bpy.types.Operator):
     """Add a dimension to the scene's configuration space: a float property reached by a data path from the active object (or from the scene)"""
     bl_idname = "impasto.add_configuration_dimension"
     bl_label = "Add Configuration Dimension"
-    bl_options = {'REGISTER', 'UNDO'}
 
     data_path: bpy.props.StringProperty(
         name="Data Path", description="e.g. pose.bones[\"forearm\"].rotation_quaternion[1], "
@@ -50,122 +54,77 @@ class IMPASTO_OT_add_dimension(bpy.types.Operator):
     def invoke(self, context, event):
         return context.window_manager.invoke_props_dialog(self, width=400)
 
-    def execute(self, context):
+    def apply(self, context):
         target = None if self.from_scene else context.active_object
-        try:
-            configuration.add_dimension(context.scene, target, self.data_path, self.scale)
-        except ValueError as error:
-            return _scene_op_error(self, error)
-        context.scene.impasto_configuration.active_dimension_index = \
-            len(context.scene.impasto_configuration.dimensions) - 1
-        return {'FINISHED'}
+        configuration.add_dimension(context.scene, target, self.data_path, self.scale)
+        self.set_active_index(context, len(self.items(context)) - 1)
 
 
-class IMPASTO_OT_remove_dimension(bpy.types.Operator):
+class IMPASTO_OT_remove_dimension(_DimensionOperator, bpy.types.Operator):
     """Remove the active dimension of the configuration space (and its coordinate from every key)"""
     bl_idname = "impasto.remove_configuration_dimension"
     bl_label = "Remove Configuration Dimension"
-    bl_options = {'REGISTER', 'UNDO'}
+    minimum_items = 0
 
-    @classmethod
-    def poll(cls, context):
-        return len(context.scene.impasto_configuration.dimensions) > 0
-
-    def execute(self, context):
-        space = context.scene.impasto_configuration
-        try:
-            configuration.remove_dimension(context.scene, space.active_dimension_index)
-        except ValueError as error:
-            return _scene_op_error(self, error)
-        return {'FINISHED'}
+    def apply(self, context):
+        configuration.remove_dimension(context.scene, self.active_item_index(context))
 
 
-class _LayerKeyOperator:
-    @classmethod
-    def poll(cls, context):
-        return is_stroke_layer(context.active_object)
-
-    @staticmethod
-    def active_key_index(context):
-        layer = context.active_object
-        index = layer.impasto.active_configuration_key_index
-        if not 0 <= index < len(layer.impasto.configuration_keys):
-            raise ValueError(f"layer '{layer.name}' has no active configuration key")
-        return index
+class _LayerKeyOperator(LayerListOperator):
+    """An operator on the active stroke layer's configuration keys."""
+    collection, active_index = "configuration_keys", "active_configuration_key_index"
 
 
 class IMPASTO_OT_key_configuration(_LayerKeyOperator, bpy.types.Operator):
     """Key the active layer's opacity and/or stroke positions at the current configuration"""
     bl_idname = "impasto.key_configuration"
     bl_label = "Key Current Configuration"
-    bl_options = {'REGISTER', 'UNDO'}
 
     use_opacity: bpy.props.BoolProperty(name="Opacity", default=True,
                                         description="Key the layer's Opacity setting")
     use_position: bpy.props.BoolProperty(name="Positions", default=True,
                                          description="Key the stroke positions as shown now")
 
-    def execute(self, context):
+    def apply(self, context):
         layer, scene = context.active_object, context.scene
-        try:
-            configuration.key_configuration(
-                layer, scene, opacity=layer.impasto.opacity if self.use_opacity else None,
-                positions=configuration.current_rest_positions(layer, scene)
-                if self.use_position else None)
-        except ValueError as error:
-            return _scene_op_error(self, error)
-        return {'FINISHED'}
+        configuration.key_configuration(
+            layer, scene, opacity=layer.impasto.opacity if self.use_opacity else None,
+            positions=configuration.current_rest_positions(layer, scene)
+            if self.use_position else None)
 
 
 class IMPASTO_OT_update_configuration_key(_LayerKeyOperator, bpy.types.Operator):
     """Move the active key to the current configuration, with the layer's Opacity setting (opacity keys) and the positions shown now (position keys)"""
     bl_idname = "impasto.update_configuration_key"
     bl_label = "Update Key"
-    bl_options = {'REGISTER', 'UNDO'}
 
-    def execute(self, context):
+    def apply(self, context):
         layer, scene = context.active_object, context.scene
-        try:
-            index = self.active_key_index(context)
-            key = layer.impasto.configuration_keys[index]
-            positions = configuration.current_rest_positions(layer, scene) \
-                if key.use_position else None
-            configuration.update_key(layer, index, scene,
-                                     layer.impasto.opacity if key.use_opacity else None,
-                                     positions)
-        except ValueError as error:
-            return _scene_op_error(self, error)
-        return {'FINISHED'}
+        index = self.active_item_index(context)
+        key = layer.impasto.configuration_keys[index]
+        positions = configuration.current_rest_positions(layer, scene) \
+            if key.use_position else None
+        configuration.update_key(layer, index, scene,
+                                 layer.impasto.opacity if key.use_opacity else None, positions)
 
 
 class IMPASTO_OT_remove_configuration_key(_LayerKeyOperator, bpy.types.Operator):
     """Delete the active configuration key of the layer"""
     bl_idname = "impasto.remove_configuration_key"
     bl_label = "Delete Key"
-    bl_options = {'REGISTER', 'UNDO'}
 
-    def execute(self, context):
-        try:
-            configuration.remove_key(context.active_object, self.active_key_index(context))
-        except ValueError as error:
-            return _scene_op_error(self, error)
-        return {'FINISHED'}
+    def apply(self, context):
+        configuration.remove_key(context.active_object, self.active_item_index(context))
 
 
 class IMPASTO_OT_jump_to_configuration_key(_LayerKeyOperator, bpy.types.Operator):
     """Set the rig's properties (every configuration dimension) back to the active key's configuration"""
     bl_idname = "impasto.jump_to_configuration_key"
     bl_label = "Jump to Key"
-    bl_options = {'REGISTER', 'UNDO'}
 
-    def execute(self, context):
-        layer = context.active_object
-        try:
-            key = layer.impasto.configuration_keys[self.active_key_index(context)]
-            configuration.jump_to_key(context.scene, key)
-        except ValueError as error:
-            return _scene_op_error(self, error)
-        return {'FINISHED'}
+    def apply(self, context):
+        key = self.items(context)[self.active_item_index(context)]
+        configuration.jump_to_key(context.scene, key)
 
 
 classes = (
@@ -179,42 +138,37 @@ classes = (
 )
 
 
-class IMPASTO_OT_add_temporal_key(_LayerKeyOperator, bpy.types.Operator):
+class _TemporalKeyOperator(_LayerKeyOperator):
+    """An operator on the active stroke layer's temporal keys."""
+    collection, active_index = "temporal_keys", "active_temporal_key_index"
+
+
+class IMPASTO_OT_add_temporal_key(_TemporalKeyOperator, bpy.types.Operator):
     """Key the active layer on the timeline at the current frame: its Opacity setting and/or the positions shown now, or a sentinel bounding the temporal keys"""
     bl_idname = "impasto.add_temporal_key"
     bl_label = "Add Temporal Key"
-    bl_options = {'REGISTER', 'UNDO'}
 
     sentinel: bpy.props.BoolProperty(name="Sentinel", default=False)
     use_opacity: bpy.props.BoolProperty(name="Opacity", default=True)
     use_position: bpy.props.BoolProperty(name="Positions", default=False)
 
-    def execute(self, context):
+    def apply(self, context):
         layer, scene = context.active_object, context.scene
-        try:
-            temporal.add_temporal_key(
-                layer, float(scene.frame_current), sentinel=self.sentinel,
-                opacity=layer.impasto.opacity if self.use_opacity else None,
-                positions=configuration.current_rest_positions(layer, scene)
-                if self.use_position else None)
-        except ValueError as error:
-            return _scene_op_error(self, error)
-        return {'FINISHED'}
+        temporal.add_temporal_key(
+            layer, float(scene.frame_current), sentinel=self.sentinel,
+            opacity=layer.impasto.opacity if self.use_opacity else None,
+            positions=configuration.current_rest_positions(layer, scene)
+            if self.use_position else None)
 
 
-class IMPASTO_OT_remove_temporal_key(_LayerKeyOperator, bpy.types.Operator):
+class IMPASTO_OT_remove_temporal_key(_TemporalKeyOperator, bpy.types.Operator):
     """Delete the active temporal key of the layer"""
     bl_idname = "impasto.remove_temporal_key"
     bl_label = "Delete Temporal Key"
-    bl_options = {'REGISTER', 'UNDO'}
 
-    def execute(self, context):
-        layer = context.active_object
-        try:
-            temporal.remove_temporal_key(layer, layer.impasto.active_temporal_key_index)
-        except ValueError as error:
-            return _scene_op_error(self, error)
-        return {'FINISHED'}
+    def apply(self, context):
+        temporal.remove_temporal_key(context.active_object,
+                                     context.active_object.impasto.active_temporal_key_index)
 
 
 classes += (IMPASTO_OT_add_temporal_key, IMPASTO_OT_remove_temporal_key)
@@ -255,7 +209,8 @@ class IMPASTO_OT_add_pose_space_driver(_PoseSpaceOperator, bpy.types.Operator):
         try:
             pose_space.add_driver(self.driven_id(), self.data_path, context.scene, self.index)
         except ValueError as error:
-            return _scene_op_error(self, error)
+            self.report({'ERROR'}, str(error))
+            return {'CANCELLED'}
         return {'FINISHED'}
 
 
@@ -271,7 +226,8 @@ class IMPASTO_OT_key_pose_space_value(_PoseSpaceOperator, bpy.types.Operator):
         try:
             count = pose_space.add_key(self.driven_id(), self.data_path, self.value, self.index)
         except ValueError as error:
-            return _scene_op_error(self, error)
+            self.report({'ERROR'}, str(error))
+            return {'CANCELLED'}
         self.report({'INFO'}, f"{count} pose-space key(s)")
         return {'FINISHED'}
 

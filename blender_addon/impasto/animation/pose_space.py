@@ -1,4 +1,4 @@
-"""Pose-space drivers (issue 5, item 7): the configuration-space interpolation of §4.4.3
+"""Pose-space drivers: the configuration-space interpolation of §4.4.3
 driving any animatable float through Blender's own driver system, where rigging TDs would
 use RBF drivers (no radius to tune).
 

@@ -1,6 +1,6 @@
-"""Data of the animation tools stored in the .blend (registered through properties/__init__.py):
-the configuration space of a scene (Scene.impasto_configuration) and the configuration keys
-of a stroke layer (Object.impasto.configuration_keys)."""
+"""Data of the animation tools stored in the .blend: the configuration space of a scene
+(Scene.impasto_configuration), and the configuration and temporal keys of a stroke layer, which
+this package adds to the layer's settings (Object.impasto.configuration_keys, .temporal_keys)."""
 import bpy
 
 
@@ -78,3 +78,22 @@ classes = (
     IMPASTO_PG_temporal_key,
     IMPASTO_PG_configuration_space,
 )
+
+
+def layer_properties():
+    """The properties this package adds to a stroke layer's settings (strokes/properties.py
+    IMPASTO_PG_layer) when it registers: name -> property."""
+    return {
+        "configuration_keys": bpy.props.CollectionProperty(
+            type=IMPASTO_PG_configuration_key, name="Configuration Keys",
+            description="Opacity and position keys of this layer in the scene's configuration "
+                        "space"),
+        "active_configuration_key_index": bpy.props.IntProperty(name="Active Key", default=0,
+                                                                min=0),
+        "temporal_keys": bpy.props.CollectionProperty(
+            type=IMPASTO_PG_temporal_key, name="Temporal Keys",
+            description="Keys of this layer on the timeline, with sentinels (override the "
+                        "configuration keys where they apply)"),
+        "active_temporal_key_index": bpy.props.IntProperty(name="Active Temporal Key",
+                                                           default=0, min=0),
+    }

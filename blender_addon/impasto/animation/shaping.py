@@ -10,7 +10,8 @@ import numpy as np
 from mathutils import Vector
 from mathutils.bvhtree import BVHTree
 
-from .. import core_module, layer_mesh
+from .. import core_module
+from ..strokes import layer_mesh
 from . import configuration, skinning
 
 

@@ -15,7 +15,8 @@ writes the binding into the mesh (api.add_strokes and the Rebind operator call i
 """
 import numpy as np
 
-from .. import core_module, layer_mesh
+from .. import core_module
+from ..strokes import layer_mesh
 
 # Weights of a bound point sum to 1; unbound points (zeros) are far from it.
 _BOUND_TOLERANCE = 1e-3

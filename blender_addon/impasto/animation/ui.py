@@ -1,8 +1,9 @@
-"""Panels of the animation tools (registered through ui/__init__.py): the scene's
-configuration space and the active layer's configuration keys."""
+"""Panels of the animation tools: the scene's configuration space, and the active layer's
+configuration and temporal keys (children of the layer panel)."""
 import bpy
 
-from ..export.strokes import is_stroke_layer
+from ..panels import Button, draw_list
+from ..strokes.ui import LayerPanel
 from . import configuration
 
 
@@ -37,22 +38,18 @@ class IMPASTO_PT_configuration_space(bpy.types.Panel):
 
     def draw(self, context):
         space = context.scene.impasto_configuration
-        row = self.layout.row()
-        row.template_list("IMPASTO_UL_configuration_dimensions", "", space, "dimensions", space,
-                          "active_dimension_index", rows=3)
-        column = row.column(align=True)
-        column.operator("impasto.add_configuration_dimension", icon='ADD', text="")
-        column.operator("impasto.remove_configuration_dimension", icon='REMOVE', text="")
+        draw_list(self.layout, "IMPASTO_UL_configuration_dimensions", space, "dimensions",
+                  "active_dimension_index", (
+                      Button("impasto.add_configuration_dimension", 'ADD'),
+                      Button("impasto.remove_configuration_dimension", 'REMOVE')))
 
 
 def draw_configuration_keys(layout, layer):
     settings = layer.impasto
-    row = layout.row()
-    row.template_list("IMPASTO_UL_configuration_keys", "", settings, "configuration_keys",
-                      settings, "active_configuration_key_index", rows=3)
-    column = row.column(align=True)
-    column.operator("impasto.key_configuration", icon='ADD', text="")
-    column.operator("impasto.remove_configuration_key", icon='REMOVE', text="")
+    draw_list(layout, "IMPASTO_UL_configuration_keys", settings, "configuration_keys",
+              "active_configuration_key_index", (
+                  Button("impasto.key_configuration", 'ADD'),
+                  Button("impasto.remove_configuration_key", 'REMOVE')))
     row = layout.row(align=True)
     row.operator("impasto.key_configuration", text="Key Current Configuration")
     row = layout.row(align=True)
@@ -65,16 +62,9 @@ def draw_configuration_keys(layout, layer):
         row.prop(key, "opacity", slider=True)
 
 
-class IMPASTO_PT_layer_configuration_keys(bpy.types.Panel):
+class IMPASTO_PT_layer_configuration_keys(LayerPanel, bpy.types.Panel):
     bl_label = "Configuration Keys"
-    bl_space_type = 'PROPERTIES'
-    bl_region_type = 'WINDOW'
-    bl_context = "object"
     bl_parent_id = "IMPASTO_PT_layer"
-
-    @classmethod
-    def poll(cls, context):
-        return is_stroke_layer(context.object)
 
     def draw(self, context):
         draw_configuration_keys(self.layout, context.object)
@@ -96,26 +86,17 @@ class IMPASTO_UL_temporal_keys(bpy.types.UIList):
                   icon='PMARKER' if item.is_sentinel else 'KEYFRAME')
 
 
-class IMPASTO_PT_layer_temporal_keys(bpy.types.Panel):
+class IMPASTO_PT_layer_temporal_keys(LayerPanel, bpy.types.Panel):
     bl_label = "Temporal Keys"
-    bl_space_type = 'PROPERTIES'
-    bl_region_type = 'WINDOW'
-    bl_context = "object"
     bl_parent_id = "IMPASTO_PT_layer"
-
-    @classmethod
-    def poll(cls, context):
-        return is_stroke_layer(context.object)
 
     def draw(self, context):
         settings = context.object.impasto
-        row = self.layout.row()
-        row.template_list("IMPASTO_UL_temporal_keys", "", settings, "temporal_keys", settings,
-                          "active_temporal_key_index", rows=3)
-        column = row.column(align=True)
-        column.operator("impasto.add_temporal_key", icon='ADD', text="")
-        column.operator("impasto.add_temporal_key", icon='PMARKER', text="").sentinel = True
-        column.operator("impasto.remove_temporal_key", icon='REMOVE', text="")
+        draw_list(self.layout, "IMPASTO_UL_temporal_keys", settings, "temporal_keys",
+                  "active_temporal_key_index", (
+                      Button("impasto.add_temporal_key", 'ADD'),
+                      Button("impasto.add_temporal_key", 'PMARKER', {"sentinel": True}),
+                      Button("impasto.remove_temporal_key", 'REMOVE')))
 
 
 classes += (IMPASTO_UL_temporal_keys, IMPASTO_PT_layer_temporal_keys)

@@ -1,6 +1,7 @@
 """Operators on an object's motion-effect stack: add, remove, move. Each is one undo step."""
 import bpy
 
+from ..list_operators import ListOperator, MoveItemOperator
 from . import properties, weights
 
 
@@ -28,67 +29,39 @@ def remove_effect(obj, index):
     stack.active_effect_index = max(0, min(stack.active_effect_index, len(stack.effects) - 1))
 
 
-def motion_object_poll(context):
-    obj = context.object
-    return obj is not None and obj.type == 'MESH' and not obj.impasto.is_layer
+class _EffectOperator(ListOperator):
+    collection, active_index = "effects", "active_effect_index"
+
+    @classmethod
+    def list_owner(cls, context):
+        obj = context.object
+        is_motion_object = obj is not None and obj.type == 'MESH' and not obj.impasto.is_layer
+        return obj.impasto_motion if is_motion_object else None
 
 
-class IMPASTO_OT_motion_effect_add(bpy.types.Operator):
+class IMPASTO_OT_motion_effect_add(_EffectOperator, bpy.types.Operator):
     """Add a motion effect to the object's stack"""
     bl_idname = "impasto.motion_effect_add"
     bl_label = "Add Motion Effect"
-    bl_options = {'REGISTER', 'UNDO'}
 
     kind: bpy.props.EnumProperty(name="Kind", items=properties.EFFECT_KINDS,
                                  default='INSTANT_RENDER')
 
-    @classmethod
-    def poll(cls, context):
-        return motion_object_poll(context)
-
-    def execute(self, context):
+    def apply(self, context):
         add_effect(context.object, self.kind)
-        return {'FINISHED'}
 
 
-class IMPASTO_OT_motion_effect_remove(bpy.types.Operator):
+class IMPASTO_OT_motion_effect_remove(_EffectOperator, bpy.types.Operator):
     """Remove the active motion effect"""
     bl_idname = "impasto.motion_effect_remove"
     bl_label = "Remove Motion Effect"
-    bl_options = {'REGISTER', 'UNDO'}
+    minimum_items = 0
 
-    @classmethod
-    def poll(cls, context):
-        return motion_object_poll(context) and len(context.object.impasto_motion.effects) > 0
-
-    def execute(self, context):
-        obj = context.object
-        index = obj.impasto_motion.active_effect_index
-        if not 0 <= index < len(obj.impasto_motion.effects):
-            return {'CANCELLED'}
-        remove_effect(obj, index)
-        return {'FINISHED'}
+    def apply(self, context):
+        remove_effect(context.object, self.active_item_index(context))
 
 
-class IMPASTO_OT_motion_effect_move(bpy.types.Operator):
+class IMPASTO_OT_motion_effect_move(_EffectOperator, MoveItemOperator, bpy.types.Operator):
     """Move the active motion effect up or down the stack"""
     bl_idname = "impasto.motion_effect_move"
     bl_label = "Move Motion Effect"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    direction: bpy.props.EnumProperty(items=[('UP', "Up", ""), ('DOWN', "Down", "")],
-                                      default='UP')
-
-    @classmethod
-    def poll(cls, context):
-        return motion_object_poll(context) and len(context.object.impasto_motion.effects) > 1
-
-    def execute(self, context):
-        stack = context.object.impasto_motion
-        index = stack.active_effect_index
-        target = index - 1 if self.direction == 'UP' else index + 1
-        if not (0 <= index < len(stack.effects) and 0 <= target < len(stack.effects)):
-            return {'CANCELLED'}
-        stack.effects.move(index, target)
-        stack.active_effect_index = target
-        return {'FINISHED'}

@@ -1,4 +1,4 @@
-"""Motion effects written in Python (issue 6, item 5).
+"""Motion effects written in Python.
 
 An effect of kind PYTHON names a function `module.function`: `module` is a text block of the
 .blend (its name, with or without ".py", so the effect travels with the file) or an importable

@@ -2,6 +2,8 @@
 render (Render properties), shown when the render engine is IMPASTO."""
 import bpy
 
+from ..panels import Button, draw_list
+from ..render.ui import ImpastoRenderPanel
 from . import weights
 
 
@@ -30,15 +32,12 @@ class IMPASTO_PT_motion_effects(bpy.types.Panel):
         layout = self.layout
         obj = context.object
         stack = obj.impasto_motion
-        row = layout.row()
-        row.template_list("IMPASTO_UL_motion_effects", "", stack, "effects", stack,
-                          "active_effect_index", rows=3)
-        column = row.column(align=True)
-        column.operator_menu_enum("impasto.motion_effect_add", "kind", icon='ADD', text="")
-        column.operator("impasto.motion_effect_remove", icon='REMOVE', text="")
-        column.separator()
-        column.operator("impasto.motion_effect_move", icon='TRIA_UP', text="").direction = 'UP'
-        column.operator("impasto.motion_effect_move", icon='TRIA_DOWN', text="").direction = 'DOWN'
+        draw_list(layout, "IMPASTO_UL_motion_effects", stack, "effects", "active_effect_index", (
+            Button("impasto.motion_effect_add", 'ADD', menu="kind"),
+            Button("impasto.motion_effect_remove", 'REMOVE'),
+            None,
+            Button("impasto.motion_effect_move", 'TRIA_UP', {"direction": 'UP'}),
+            Button("impasto.motion_effect_move", 'TRIA_DOWN', {"direction": 'DOWN'})))
         if not stack.effects:
             layout.label(text="No effects: the object is not rendered (a proxy)", icon='INFO')
             return
@@ -92,17 +91,9 @@ def draw_effect(layout, obj, effect):
         column.prop(effect, "python_function")
 
 
-class IMPASTO_PT_motion_render(bpy.types.Panel):
+class IMPASTO_PT_motion_render(ImpastoRenderPanel, bpy.types.Panel):
     bl_label = "Motion Effects"
-    bl_space_type = 'PROPERTIES'
-    bl_region_type = 'WINDOW'
-    bl_context = "render"
     bl_parent_id = "IMPASTO_PT_render_settings"
-    COMPAT_ENGINES = {'IMPASTO'}
-
-    @classmethod
-    def poll(cls, context):
-        return context.engine in cls.COMPAT_ENGINES
 
     def draw(self, context):
         layout = self.layout

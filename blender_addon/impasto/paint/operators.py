@@ -8,8 +8,8 @@ import numpy as np
 from gpu_extras.batch import batch_for_shader
 
 from .. import api, core_module
-from ..export import camera as camera_export
-from ..export.strokes import is_stroke_layer
+from ..render import camera as camera_export
+from ..strokes.layer_mesh import is_stroke_layer
 from . import canvas_cache
 
 TOOLS = [('LEVEL_SET', "Level Set", "Paint on a level set of the proxy's distance"),

@@ -3,7 +3,7 @@ Sculpt Outward and Sculpt Inward. Each drags IMPASTO_OT_paint_stroke with its to
 header and the sidebar show the settings."""
 import bpy
 
-from ..export.strokes import is_stroke_layer
+from ..strokes.layer_mesh import is_stroke_layer
 
 
 def draw_tool_settings(context, layout, tool_name, header):

@@ -13,11 +13,12 @@ import bpy
 import numpy as np
 
 from .. import compat, core_module
-from ..export import brushes as brush_export
-from ..export import camera as camera_export
-from ..export import strokes as stroke_export
-from ..export import world as world_export
+from ..strokes import brushes as brush_export
+from ..render import camera as camera_export
+from ..strokes import export as stroke_export
+from ..render import world as world_export
 from ..motion import export as motion_export
+from ..motion import sampling as motion_sampling
 from ..motion import programmable
 
 # Seconds between two progress reports and checks for Esc during the tiles.
@@ -46,6 +47,17 @@ def deep_output_problem(settings, strokes):
     if np.any((opacity > 0.0) & (opacity < 1.0)):
         return "deep EXR needs opaque layers (opacity 1 or 0): translucent layers are summed in passes"
     return None
+
+
+def core_render_settings(settings, background, deep_samples):
+    """The core's RenderSettings for the scene's impasto settings (render/properties.py)."""
+    return core_module.require().RenderSettings(
+        method=settings.method, depth_offset_per_stroke=settings.depth_offset_per_stroke,
+        paint_order_window=settings.paint_order_window,
+        paint_order_window_growth=settings.paint_order_window_growth,
+        smoothing=settings.smoothing,
+        fragment_memory_budget=settings.fragment_memory_budget_mib << 20,
+        tile_size=settings.tile_size, background=background, deep_samples=deep_samples)
 
 
 def background_color(scene):
@@ -115,25 +127,11 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
         renderer = impasto.FrameRenderer(
             camera, gathered.strokes, gathered.brushes,
             canvas_texture=brush_export.canvas_texture(settings),
-            settings=impasto.RenderSettings(
-                method=settings.method, depth_offset_per_stroke=settings.depth_offset_per_stroke,
-                paint_order_window=settings.paint_order_window,
-                paint_order_window_growth=settings.paint_order_window_growth,
-                smoothing=settings.smoothing,
-                fragment_memory_budget=settings.fragment_memory_budget_mib << 20,
-                tile_size=settings.tile_size, background=background, deep_samples=write_deep),
+            settings=core_render_settings(settings, background, deep_samples=write_deep),
             window=(x0, y0, width, height))
         self.update_stats("", f"impasto: stamping {gathered.stroke_count} strokes")
         started = time.monotonic()
-
-        def progress(tiles_done, tile_count):
-            self.update_stats("", f"impasto: {renderer.stroke_count} strokes / "
-                                  f"{renderer.splat_count} splats / tile {tiles_done} of "
-                                  f"{tile_count}")
-            self.update_progress(tiles_done / tile_count)
-            return not self.test_break()
-
-        if not renderer.render(progress, PROGRESS_INTERVAL_S):
+        if not renderer.render(self._stroke_progress(renderer, 1.0), PROGRESS_INTERVAL_S):
             # Esc: show the tiles finished so far, as Blender's own engines do.
             self.update_stats("", "impasto: render cancelled")
             self._write_result(scene, width, height, np.asarray(renderer.combined()),
@@ -145,10 +143,7 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
         self._write_result(scene, width, height, np.asarray(renderer.combined()),
                            np.asarray(renderer.depth()))
         if write_deep:
-            path = deep_output_path(settings.deep_output_path, scene.frame_current)
-            os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-            renderer.write_deep_exr(path)
-            self.report({'INFO'}, f"impasto: deep EXR written to {path}")
+            self._write_deep(renderer, scene)
 
     def _export_motion_objects(self, depsgraph, scene, camera):
         """The frame's motion objects (motion.export); an object that cannot be rendered is
@@ -163,7 +158,7 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
             return []
         self.update_stats("", "impasto: sampling motion objects over time")
         return motion_export.export_motion_objects(
-            depsgraph, scene, motion_export.engine_time_setter(self, depsgraph), camera,
+            depsgraph, scene, motion_sampling.engine_time_setter(self, depsgraph), camera,
             report=report)
 
     def _report_motion_problem(self, message):
@@ -194,25 +189,9 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
             strokes = impasto.FrameRenderer(
                 camera, gathered.strokes, gathered.brushes,
                 canvas_texture=brush_export.canvas_texture(settings),
-                settings=impasto.RenderSettings(
-                    method=settings.method,
-                    depth_offset_per_stroke=settings.depth_offset_per_stroke,
-                    paint_order_window=settings.paint_order_window,
-                    paint_order_window_growth=settings.paint_order_window_growth,
-                    smoothing=settings.smoothing,
-                    fragment_memory_budget=settings.fragment_memory_budget_mib << 20,
-                    tile_size=settings.tile_size, background=(0.0, 0.0, 0.0, 0.0),
-                    deep_samples=deep_samples),
+                settings=core_render_settings(settings, (0.0, 0.0, 0.0, 0.0), deep_samples),
                 window=window)
-
-            def stroke_progress(tiles_done, tile_count):
-                self.update_stats("", f"impasto: {strokes.stroke_count} strokes / "
-                                      f"{strokes.splat_count} splats / tile {tiles_done} of "
-                                      f"{tile_count}")
-                self.update_progress(0.5 * tiles_done / tile_count)
-                return not self.test_break()
-
-            if not strokes.render(stroke_progress, PROGRESS_INTERVAL_S):
+            if not strokes.render(self._stroke_progress(strokes, 0.5), PROGRESS_INTERVAL_S):
                 self.update_stats("", "impasto: render cancelled")
                 combined = np.asarray(strokes.combined())
                 combined += (1.0 - combined[..., 3:4]) * np.asarray(background, np.float32)
@@ -221,7 +200,7 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
         merged = impasto.MergedFrameRenderer(motion, strokes, deep_samples=deep_samples,
                                              rays_per_pixel=rays_per_pixel, background=background)
         first = 0.5 if strokes is not None else 0.0
-        frame = motion_export.current_time(scene)
+        frame = motion_sampling.current_time(scene)
         python_effects = [
             programmable.PythonEffect(k, m.name, index, effect, frame, m.shading)
             for k, m in enumerate(motion_objects) for index, effect in m.python_effects]
@@ -248,10 +227,24 @@ class IMPASTO_RenderEngine(bpy.types.RenderEngine):
         self._write_result(scene, width, height, np.asarray(merged.combined()),
                            np.asarray(merged.depth()))
         if finished and write_deep:
-            path = deep_output_path(settings.deep_output_path, scene.frame_current)
-            os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-            strokes.write_deep_exr(path)
-            self.report({'INFO'}, f"impasto: deep EXR of the strokes written to {path}")
+            self._write_deep(strokes, scene)
+
+    def _stroke_progress(self, renderer, share):
+        """The progress callback of a FrameRenderer's render that makes up `share` of the
+        frame's progress bar: the status line shows its tiles; Esc stops it."""
+        def progress(tiles_done, tile_count):
+            self.update_stats("", f"impasto: {renderer.stroke_count} strokes / "
+                                  f"{renderer.splat_count} splats / tile {tiles_done} of "
+                                  f"{tile_count}")
+            self.update_progress(share * tiles_done / tile_count)
+            return not self.test_break()
+        return progress
+
+    def _write_deep(self, renderer, scene):
+        path = deep_output_path(scene.impasto.deep_output_path, scene.frame_current)
+        os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+        renderer.write_deep_exr(path)
+        self.report({'INFO'}, f"impasto: deep EXR of the strokes written to {path}")
 
     def _write_result(self, scene, width, height, combined, depth):
         # The result covers the render window; Blender places it in the full frame (border

@@ -1,25 +1,11 @@
 """Render properties panels of the IMPASTO engine."""
-import textwrap
-
 import bpy
 
-from .. import core_module
-
-
-def draw_core_status(layout):
-    """A clear error box when the core module cannot be used, wrapped to the region's width."""
-    if core_module.import_error is not None:
-        box = layout.box()
-        box.alert = True
-        region = bpy.context.region
-        # About 7 pixels a character at UI scale 1, less the box's margins and icon.
-        pixels = (region.width if region is not None else 400) - 60
-        columns = max(16, int(pixels / (7.0 * bpy.context.preferences.system.ui_scale)))
-        for number, line in enumerate(textwrap.wrap(core_module.import_error, columns)):
-            box.label(text=line, icon='ERROR' if number == 0 else 'BLANK1')
+from ..panels import draw_core_status
 
 
 class ImpastoRenderPanel:
+    """Mixin of the panels in the Render tab, shown when the render engine is IMPASTO."""
     bl_space_type = 'PROPERTIES'
     bl_region_type = 'WINDOW'
     bl_context = "render"

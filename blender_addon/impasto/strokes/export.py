@@ -1,13 +1,10 @@
 """Stroke layers of a depsgraph gathered into one `_impasto.Strokes` in world space."""
 import numpy as np
 
-from .. import core_module, layer_mesh
+from .. import core_module
 from ..animation.frame import FrameAnimation
-from . import brushes as brush_export
-
-
-def is_stroke_layer(obj):
-    return obj is not None and obj.type == 'MESH' and obj.impasto.is_layer
+from . import brushes as brush_export, layer_mesh
+from .layer_mesh import is_stroke_layer
 
 
 def visible_layer_instances(depsgraph):

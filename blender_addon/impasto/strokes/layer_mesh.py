@@ -44,6 +44,11 @@ _FIELD = {'FLOAT': "value", 'INT': "value", 'FLOAT2': "vector", 'FLOAT_VECTOR': 
 _DTYPE = {'FLOAT': np.float32, 'INT': np.int32, 'FLOAT2': np.float32, 'FLOAT_VECTOR': np.float32}
 
 
+def is_stroke_layer(obj):
+    """Whether `obj` is a stroke layer: a mesh object marked as one (Object.impasto.is_layer)."""
+    return obj is not None and obj.type == 'MESH' and obj.impasto.is_layer
+
+
 def ensure_attributes(mesh):
     """Creates the impasto attributes that `mesh` lacks (POINT domain)."""
     for name, attribute_type, _ in ALL_ATTRIBUTES.values():

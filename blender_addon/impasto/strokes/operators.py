@@ -1,8 +1,10 @@
 """Stroke layer operators: new layer on the active proxy, brushes, applying settings."""
 import bpy
 
-from .. import api, layer_mesh
-from ..export.strokes import is_stroke_layer
+from .. import api
+from ..list_operators import LayerListOperator
+from . import layer_mesh
+from .layer_mesh import is_stroke_layer
 
 
 class IMPASTO_OT_new_stroke_layer(bpy.types.Operator):
@@ -29,11 +31,14 @@ class IMPASTO_OT_new_stroke_layer(bpy.types.Operator):
         return {'FINISHED'}
 
 
-class IMPASTO_OT_add_brush(bpy.types.Operator):
+class _BrushOperator(LayerListOperator):
+    collection, active_index = "brushes", "active_brush_index"
+
+
+class IMPASTO_OT_add_brush(_BrushOperator, bpy.types.Operator):
     """Add a brush to the active stroke layer"""
     bl_idname = "impasto.add_brush"
     bl_label = "Add Brush"
-    bl_options = {'REGISTER', 'UNDO'}
 
     kind: bpy.props.EnumProperty(
         name="Kind",
@@ -41,11 +46,7 @@ class IMPASTO_OT_add_brush(bpy.types.Operator):
                ('IMAGE', "Image", "An image brush; choose its image in the brush list")],
         default='SOFT_ROUND')
 
-    @classmethod
-    def poll(cls, context):
-        return is_stroke_layer(context.active_object)
-
-    def execute(self, context):
+    def apply(self, context):
         layer = context.active_object
         if self.kind == 'SOFT_ROUND':
             index = api.add_soft_round_brush(layer)
@@ -54,42 +55,30 @@ class IMPASTO_OT_add_brush(bpy.types.Operator):
             brush.name = "Image Brush"
             brush.kind = 'IMAGE'
             index = len(layer.impasto.brushes) - 1
-        layer.impasto.active_brush_index = index
-        return {'FINISHED'}
+        self.set_active_index(context, index)
 
 
-class IMPASTO_OT_remove_brush(bpy.types.Operator):
+class IMPASTO_OT_remove_brush(_BrushOperator, bpy.types.Operator):
     """Remove the active brush of the stroke layer; strokes using later brushes keep theirs"""
     bl_idname = "impasto.remove_brush"
     bl_label = "Remove Brush"
-    bl_options = {'REGISTER', 'UNDO'}
+    minimum_items = 0
 
-    @classmethod
-    def poll(cls, context):
+    def apply(self, context):
         layer = context.active_object
-        return is_stroke_layer(layer) and len(layer.impasto.brushes) > 0
-
-    def execute(self, context):
-        layer = context.active_object
-        settings = layer.impasto
-        index = settings.active_brush_index
-        if index >= len(settings.brushes):
-            self.report({'ERROR'}, "no active brush")
-            return {'CANCELLED'}
+        index = self.active_item_index(context)
         strokes = api.read_strokes(layer)
-        if (strokes["brush"] == index).any():
-            self.report({'ERROR'}, f"brush '{settings.brushes[index].name}' is used by "
-                                   f"{int((strokes['brush'] == index).sum())} stroke(s); give "
-                                   "them another brush first")
-            return {'CANCELLED'}
+        users = int((strokes["brush"] == index).sum())
+        if users:
+            raise ValueError(f"brush '{layer.impasto.brushes[index].name}' is used by {users} "
+                             "stroke(s); give them another brush first")
         later = strokes["brush"] > index
         if later.any():
             # Keep every stroke on the same brush after the list shifts down by one.
             for old_index in sorted(set(strokes["brush"][later].tolist())):
                 api.set_stroke_settings(layer, strokes["brush"] == old_index, brush=old_index - 1)
-        settings.brushes.remove(index)
-        settings.active_brush_index = max(0, min(index, len(settings.brushes) - 1))
-        return {'FINISHED'}
+        layer.impasto.brushes.remove(index)
+        self.set_active_index(context, index)
 
 
 class IMPASTO_OT_apply_stroke_settings(bpy.types.Operator):

@@ -4,7 +4,6 @@ import math
 
 import bpy
 
-from ..animation.properties import IMPASTO_PG_configuration_key, IMPASTO_PG_temporal_key
 
 
 class IMPASTO_PG_brush(bpy.types.PropertyGroup):
@@ -69,6 +68,8 @@ class IMPASTO_PG_stroke_settings(bpy.types.PropertyGroup):
 
 
 class IMPASTO_PG_layer(bpy.types.PropertyGroup):
+    """A stroke layer's settings. The animation package adds the layer's configuration and
+    temporal keys (animation/properties.py, layer_properties)."""
     is_layer: bpy.props.BoolProperty(
         name="Stroke Layer", default=False,
         description="This mesh object holds impasto strokes (its vertices are stroke points)",
@@ -85,18 +86,6 @@ class IMPASTO_PG_layer(bpy.types.PropertyGroup):
                     "skinning: armature, shape keys and modifiers that keep its vertices move "
                     "them; strokes are stored in the proxy's rest pose",
     )
-    configuration_keys: bpy.props.CollectionProperty(
-        type=IMPASTO_PG_configuration_key, name="Configuration Keys",
-        description="Opacity and position keys of this layer in the scene's configuration space",
-    )
-    active_configuration_key_index: bpy.props.IntProperty(name="Active Key", default=0, min=0)
-    temporal_keys: bpy.props.CollectionProperty(
-        type=IMPASTO_PG_temporal_key, name="Temporal Keys",
-        description="Keys of this layer on the timeline, with sentinels (override the "
-                    "configuration keys where they apply)",
-    )
-    active_temporal_key_index: bpy.props.IntProperty(name="Active Temporal Key", default=0,
-                                                     min=0)
     brushes: bpy.props.CollectionProperty(type=IMPASTO_PG_brush, name="Brushes")
     active_brush_index: bpy.props.IntProperty(name="Active Brush", default=0, min=0)
     stroke_settings: bpy.props.PointerProperty(

@@ -1,9 +1,9 @@
 """Stroke layer panels: Object properties and the 3D View sidebar show the same content."""
 import bpy
 
-from .. import layer_mesh
-from ..export.strokes import is_stroke_layer
-from .render import draw_core_status
+from . import layer_mesh
+from .layer_mesh import is_stroke_layer
+from ..panels import Button, draw_core_status, draw_list
 
 
 class IMPASTO_UL_brushes(bpy.types.UIList):
@@ -28,13 +28,10 @@ def draw_layer(layout, layer):
         row.operator("impasto.rebind_to_proxy", text="", icon='FILE_REFRESH')
 
     layout.label(text="Brushes")
-    row = layout.row()
-    row.template_list("IMPASTO_UL_brushes", "", settings, "brushes", settings,
-                      "active_brush_index", rows=3)
-    column = row.column(align=True)
-    column.operator("impasto.add_brush", icon='ADD', text="").kind = 'SOFT_ROUND'
-    column.operator("impasto.add_brush", icon='IMAGE_DATA', text="").kind = 'IMAGE'
-    column.operator("impasto.remove_brush", icon='REMOVE', text="")
+    draw_list(layout, "IMPASTO_UL_brushes", settings, "brushes", "active_brush_index", (
+        Button("impasto.add_brush", 'ADD', {"kind": 'SOFT_ROUND'}),
+        Button("impasto.add_brush", 'IMAGE_DATA', {"kind": 'IMAGE'}),
+        Button("impasto.remove_brush", 'REMOVE')))
     if 0 <= settings.active_brush_index < len(settings.brushes):
         brush = settings.brushes[settings.active_brush_index]
         layout.prop(brush, "kind")
@@ -53,8 +50,8 @@ def draw_layer(layout, layer):
     row.operator("impasto.apply_stroke_settings", text="Apply to Selected").scope = 'SELECTED'
 
 
-class IMPASTO_PT_layer(bpy.types.Panel):
-    bl_label = "impasto Stroke Layer"
+class LayerPanel:
+    """Mixin of the panels of the active stroke layer, in Object properties."""
     bl_space_type = 'PROPERTIES'
     bl_region_type = 'WINDOW'
     bl_context = "object"
@@ -63,19 +60,19 @@ class IMPASTO_PT_layer(bpy.types.Panel):
     def poll(cls, context):
         return is_stroke_layer(context.object)
 
+
+class IMPASTO_PT_layer(LayerPanel, bpy.types.Panel):
+    bl_label = "impasto Stroke Layer"
+
     def draw(self, context):
         draw_layer(self.layout, context.object)
 
 
-class IMPASTO_PT_layer_sidebar(bpy.types.Panel):
+class IMPASTO_PT_layer_sidebar(LayerPanel, bpy.types.Panel):
+    """The layer panel's content in the 3D View's sidebar."""
     bl_label = "Stroke Layer"
     bl_space_type = 'VIEW_3D'
     bl_region_type = 'UI'
+    bl_context = ""
     bl_category = "impasto"
-
-    @classmethod
-    def poll(cls, context):
-        return is_stroke_layer(context.active_object)
-
-    def draw(self, context):
-        draw_layer(self.layout, context.active_object)
+    draw = IMPASTO_PT_layer.draw

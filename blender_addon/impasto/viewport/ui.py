@@ -1,7 +1,7 @@
 """3D View sidebar panel: viewport drawing toggle and new stroke layers."""
 import bpy
 
-from .render import draw_core_status
+from ..panels import draw_core_status
 
 
 class IMPASTO_PT_viewport(bpy.types.Panel):
