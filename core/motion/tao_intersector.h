@@ -1,5 +1,5 @@
 #pragma once
-// Every intersection of a ray with a time aggregate object (thesis §5.3.2): Embree 3 scenes
+// Every intersection of a ray with a time aggregate object (thesis §5.3.2): Embree scenes
 // holding the N_t sampled meshes (one triangle geometry per sample, sharing the TAO's index
 // buffer) and user geometries of the (N_t - 1) * N_E bilinear patches (Eq. 5.2), a scene of
 // triangles and one of patches per run of a few consecutive samples so that a query for some

@@ -7,7 +7,7 @@
 The big area of the window becomes a Properties editor showing, in turn, the Object tab of a
 stroke layer (its brushes, configuration and temporal keys), the Object tab of a mesh with
 motion effects, and the Render, Scene and View Layer tabs; then a 3D view with its sidebar open
-(on the impasto tab where the region can be told which tab to show: not in 3.4). A panel whose
+(on the impasto tab where the region can be told which tab to show). A panel whose
 drawing raises prints the error and draws nothing, so the script records errors through
 sys.excepthook (which Blender's panel calls report to), and checks on a panel of its own that
 raises that the hook sees such errors. Screenshots of each step are written to OUTPUT_DIR.
@@ -122,7 +122,10 @@ class Steps:
             space.show_region_ui = True
             for region in area.regions:
                 if region.type == 'UI' and hasattr(region, "active_panel_category"):
-                    region.active_panel_category = "impasto"
+                    try:
+                        region.active_panel_category = "impasto"
+                    except AttributeError:  # read-only in some Blenders (4.3)
+                        pass
         area.tag_redraw()
         return True
 
