@@ -13,13 +13,9 @@ import bpy
 import numpy as np
 
 from .. import compat, core_module
-from ..strokes import brushes as brush_export
-from ..render import camera as camera_export
-from ..strokes import export as stroke_export
-from ..render import world as world_export
-from ..motion import export as motion_export
-from ..motion import sampling as motion_sampling
-from ..motion import programmable
+from ..motion import export as motion_export, programmable, sampling as motion_sampling
+from ..strokes import brushes as brush_export, export as stroke_export
+from . import camera as camera_export, world as world_export
 
 # Seconds between two progress reports and checks for Esc during the tiles.
 PROGRESS_INTERVAL_S = 0.05

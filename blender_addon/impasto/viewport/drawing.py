@@ -15,9 +15,8 @@ import numpy as np
 from gpu_extras.batch import batch_for_shader
 
 from .. import core_module
-from ..strokes import brushes as brush_export
 from ..render import camera as camera_export
-from ..strokes import export as stroke_export
+from ..strokes import brushes as brush_export, export as stroke_export
 
 BRUSH_TEXTURE_SIZE = 128
 _SHADER_FILES = ("splat_vertex.glsl", "splat_fragment.glsl")
